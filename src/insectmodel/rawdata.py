@@ -324,13 +324,25 @@ def read_csv_trace(path: Path | str) -> Trace:
             if missing:
                 raise RawDataError(path, "header (line 1)",
                                    f"missing column(s) {', '.join(missing)}; expected {','.join(TRACE_COLUMNS)}")
-            df = pd.read_csv(fh, names=header, dtype=str, keep_default_na=False)
+            start = fh.tell()
+            try:
+                # fast path: the C parser straight to float64 (only the literal 'nan' is NaN)
+                df = pd.read_csv(fh, names=header, dtype=np.float64, keep_default_na=False, na_values=["nan", "NaN"])
+                numeric = True
+            except ValueError:
+                # a non-numeric field: re-read as text to name the line and column below
+                fh.seek(start)
+                df = pd.read_csv(fh, names=header, dtype=str, keep_default_na=False)
+                numeric = False
     except (OSError, EOFError, gzip.BadGzipFile) as exc:
         raise RawDataError(path, None, f"cannot be read ({exc}); truncated or corrupt compressed file?") from exc
     except pd.errors.ParserError as exc:
         raise RawDataError(path, None, f"cannot be parsed as CSV ({exc})") from exc
     if df.empty:
         raise RawDataError(path, None, "trace has a header but no samples")
+    if numeric:
+        arrays = {col: df[col].to_numpy(dtype=float, copy=True) for col in TRACE_COLUMNS}
+        return Trace(arrays["time_s"], arrays["length_mm"], arrays["force_mN"], arrays["stim_V"], str(path))
     arrays = {}
     for col in TRACE_COLUMNS:
         values = pd.to_numeric(df[col], errors="coerce").to_numpy(dtype=float, copy=True)
