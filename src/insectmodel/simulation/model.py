@@ -227,8 +227,13 @@ class StageModel:
         p = self.p
         phase = self.freq * (L - self.L0)  # eq 3.29
         inside = (phase < 0.0) & (phase > -2.0 * np.pi)
-        fl = np.where(inside, self.half_amp * (1.0 - np.cos(phase)), 0.0)  # eq 3.29
-        fl_L = np.where(inside, self.half_amp_freq * np.sin(phase), 0.0)
+        # (the np.where selections below are skipped when every element is on one side: same values)
+        if inside.all():
+            fl = self.half_amp * (1.0 - np.cos(phase))  # eq 3.29
+            fl_L = self.half_amp_freq * np.sin(phase)
+        else:
+            fl = np.where(inside, self.half_amp * (1.0 - np.cos(phase)), 0.0)  # eq 3.29
+            fl_L = np.where(inside, self.half_amp_freq * np.sin(phase), 0.0)
         P = p.Fmax * fl
         pf = self.k1 * np.exp(p.k2 * L)  # eq 3.1
         x = self.rest - L
@@ -241,10 +246,13 @@ class StageModel:
             kse = self.two_ks * lse
         T = self.ks * lse * lse - pf  # eq 3.11 minus the PE force
         lengthening = T > P
-        c = np.where(lengthening, p.c_neg, p.c_pos)
-        cw = np.where(lengthening, self.cw_l, self.cw_s)  # c * w
-        c1w = np.where(lengthening, self.c1w_l, self.c1w_s)  # c (1 + c) w
-        dd = np.where(lengthening, self.dl, self.ds)
+        if lengthening.any():
+            c = np.where(lengthening, p.c_neg, p.c_pos)
+            cw = np.where(lengthening, self.cw_l, self.cw_s)  # c * w
+            c1w = np.where(lengthening, self.c1w_l, self.c1w_s)  # c (1 + c) w
+            dd = np.where(lengthening, self.dl, self.ds)
+        else:  # all shortening (or isometric)
+            c, cw, c1w, dd = p.c_pos, self.cw_s, self.c1w_s, self.ds
         beta = c * P + dd * cw + T
         gamma = cw * (P - T)
         sq = np.sqrt(beta * beta + 4.0 * dd * gamma)
