@@ -1,6 +1,6 @@
 # Stage: Chapter 2 stepping simulations in MuJoCo (issue 6). Library: insectmodel.stepping.
 # Per condition: run table, transitions, Fig 2.2-2.5, state-sequence table 2.6/2.8/2.10/2.12, video.
-# Pooled: Table 2.1 read back from the compiled model, stepping summary (incl. dt/2 check), robustness.
+# Pooled: Table 2.1 read back from the compiled model, stepping summary (incl. dt/2 and dt/4 checks), robustness.
 
 STEP = config["stepping"]
 STEP_CONDITIONS = list(STEP["conditions"])
@@ -22,7 +22,7 @@ rule stepping_run:
         "logs/stepping/{condition}_run.log",
     params:
         section=STEP,
-        half_dt=False,
+        dt_divisor=1,
     conda:
         ENV
     script:
@@ -37,7 +37,22 @@ rule stepping_run_half_dt:
         "logs/stepping/{condition}_run_half_dt.log",
     params:
         section=STEP,
-        half_dt=True,
+        dt_divisor=2,
+    conda:
+        ENV
+    script:
+        "../scripts/stepping_run.py"
+
+
+rule stepping_run_quarter_dt:
+    output:
+        transitions=STEP_DIR / "{condition}" / "quarter_dt_transitions.tsv",
+        info=STEP_DIR / "{condition}" / "quarter_dt_run_info.json",
+    log:
+        "logs/stepping/{condition}_run_quarter_dt.log",
+    params:
+        section=STEP,
+        dt_divisor=4,
     conda:
         ENV
     script:
@@ -107,6 +122,7 @@ rule stepping_summary:
     input:
         transitions=expand(STEP_DIR / "{condition}" / "transitions.tsv", condition=STEP_CONDITIONS),
         half_dt=expand(STEP_DIR / "{condition}" / "half_dt_transitions.tsv", condition=STEP_CONDITIONS),
+        quarter_dt=expand(STEP_DIR / "{condition}" / "quarter_dt_transitions.tsv", condition=STEP_CONDITIONS),
     output:
         report(RESULTS / "tables" / "stepping_summary.tsv", caption="../report/stepping_summary.rst",
                category="Chapter 2", subcategory="Stepping summary"),

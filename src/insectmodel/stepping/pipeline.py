@@ -74,25 +74,39 @@ def state_table(condition: str, transitions_tsv, out_tsv):
     write_tsv(analysis.state_sequence_table(tr, condition), out_tsv)
 
 
-def summary(section: dict, conditions, transitions, half_dt_transitions, out_tsv):
-    """stepping_summary.tsv: cycles, period, CV, conformity per condition at dt and dt/2."""
+def summary(section: dict, conditions, transitions, half_dt_transitions, out_tsv, quarter_dt_transitions=None):
+    """stepping_summary.tsv: cycles, period, CV, conformity per condition at dt, dt/2 (and dt/4).
+
+    The time-step criterion (issue 6) is the dt/2 change; the dt/4 columns (when given) report the
+    change from dt to dt/4 with the same limit as a convergence check beyond it.
+    """
     crit = section["criteria"]
+    lim = crit["max_half_dt_change"]
+    t0 = float(crit["analysis_start_s"])
+    quarter = list(quarter_dt_transitions) if quarter_dt_transitions is not None else [None] * len(conditions)
+    if len(quarter) != len(conditions):
+        raise ValueError(f"stepping summary: {len(quarter)} dt/4 transition tables for {len(conditions)} conditions")
     rows = []
-    for cond, tr_path, half_path in zip(conditions, transitions, half_dt_transitions):
-        t0 = float(crit["analysis_start_s"])
+    for cond, tr_path, half_path, q_path in zip(conditions, transitions, half_dt_transitions, quarter):
         s = analysis.summary(read_tsv(tr_path), cond, section["duration_s"], start_s=t0)
-        h = analysis.summary(read_tsv(half_path), cond, section["duration_s"], start_s=t0)
         s["timestep_s"] = float(section["timestep_s"])
-        s["half_dt_cycles"] = h["cycles"]
-        s["half_dt_period_mean_s"] = h["period_mean_s"]
-        s["half_dt_cycles_rel_change"] = abs(h["cycles"] - s["cycles"]) / s["cycles"] if s["cycles"] else np.nan
-        s["half_dt_period_rel_change"] = abs(h["period_mean_s"] - s["period_mean_s"]) / s["period_mean_s"]
+        variants = [("half_dt", half_path)] + ([("quarter_dt", q_path)] if q_path is not None else [])
+        for prefix, path in variants:
+            h = analysis.summary(read_tsv(path), cond, section["duration_s"], start_s=t0)
+            s[f"{prefix}_cycles"] = h["cycles"]
+            s[f"{prefix}_period_mean_s"] = h["period_mean_s"]
+            s[f"{prefix}_conformity"] = h["conformity"]
+            s[f"{prefix}_cycles_rel_change"] = abs(h["cycles"] - s["cycles"]) / s["cycles"] if s["cycles"] else np.nan
+            s[f"{prefix}_period_rel_change"] = abs(h["period_mean_s"] - s["period_mean_s"]) / s["period_mean_s"]
         s["meets_stepping_criteria"] = analysis.meets_criteria(s, crit["min_cycles"], crit["max_period_cv"],
                                                                crit["min_conformity"])
         s["meets_timestep_criterion"] = bool(
-            s["half_dt_cycles_rel_change"] < crit["max_half_dt_change"]
-            and s["half_dt_period_rel_change"] < crit["max_half_dt_change"]
+            s["half_dt_cycles_rel_change"] < lim and s["half_dt_period_rel_change"] < lim
         )
+        if q_path is not None:
+            s["quarter_dt_within_limit"] = bool(
+                s["quarter_dt_cycles_rel_change"] < lim and s["quarter_dt_period_rel_change"] < lim
+            )
         rows.append(s)
     write_tsv(pd.DataFrame(rows), out_tsv)
 
