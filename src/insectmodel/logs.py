@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import resource
 import sys
+import time
 from pathlib import Path
 
 
@@ -26,11 +28,19 @@ def script_logging(log_path: str | Path | None):
         root.addHandler(handler)
         root.setLevel(logging.INFO)
         logging.captureWarnings(True)
+        wall0, cpu0 = time.perf_counter(), time.process_time()
         try:
             yield logging.getLogger("insectmodel")
         except BaseException:
             logging.getLogger("insectmodel").exception("script failed")
             raise
+        else:
+            # where a job's time goes: its own work, and the interpreter start-up and imports before it
+            usage = resource.getrusage(resource.RUSAGE_SELF)
+            logging.getLogger("insectmodel").info(
+                "resources: script body %.2f s wall, %.2f CPU-s; whole process %.2f CPU-s "
+                "(start-up and imports %.2f CPU-s)", time.perf_counter() - wall0, time.process_time() - cpu0,
+                usage.ru_utime + usage.ru_stime, cpu0)
         finally:
             root.removeHandler(handler)
             fh.flush()

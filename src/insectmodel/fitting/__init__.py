@@ -5,19 +5,29 @@ ci_high; parameter names = :class:`~insectmodel.muscle.HillParameters` fields), 
 (curve, status, reason, n_points, r2), ``intermediate.tsv``. Read back with :func:`load_parameters`.
 """
 
-from insectmodel.fitting.animal import (
-    PARAMETER_NAMES,
-    AnimalFit,
-    Design,
-    FitSettings,
-    fit_animal,
-    fit_chain,
-    load_parameter_table,
-    load_parameters,
-    write_fit,
-)
-from insectmodel.fitting.curve_fits import FitFailed, FitResult, r_squared
-from insectmodel.fitting.points import POINT_COLUMNS, read_points, write_points
+import importlib
+
+# The names below are loaded on first use (PEP 562), so that importing the light
+# ``insectmodel.fitting.points`` (as the extraction does) does not load scipy.optimize.
+_WHERE = {
+    **dict.fromkeys(("PARAMETER_NAMES", "AnimalFit", "Design", "FitSettings", "fit_animal", "fit_chain",
+                     "load_parameter_table", "load_parameters", "write_fit"), "animal"),
+    **dict.fromkeys(("FitFailed", "FitResult", "r_squared"), "curve_fits"),
+    **dict.fromkeys(("POINT_COLUMNS", "read_points", "write_points"), "points"),
+}
+
+
+def __getattr__(name):
+    if name in _WHERE:
+        value = getattr(importlib.import_module(f"insectmodel.fitting.{_WHERE[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'insectmodel.fitting' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_WHERE))
+
 
 __all__ = [
     "PARAMETER_NAMES",
