@@ -51,7 +51,6 @@ rule chapter_4_figures:
     input:
         parameters=per_valid_animal(str(RESULTS / "fits" / "{animal}" / "parameters.tsv")),
         points=per_valid_animal(str(RESULTS / "extraction" / "{animal}" / "points.tsv")),
-        spearman=RESULTS / "tables" / "spearman_chapter_4.tsv",
     output:
         **_fig_outputs(FIGS_4, 4),
     log:
