@@ -45,7 +45,7 @@ stepping:
   # cycles starting before analysis_start_s (start-up transient after the controller starts) are not counted
   criteria: {min_cycles: 20, max_period_cv: 0.1, min_conformity: 1.0, max_half_dt_change: 0.02, analysis_start_s: 1.0}
   robustness:
-    conditions: [middle_sideways, middle_forward, hind_forward]
+    conditions: [middle_sideways, middle_forward, front_forward, hind_forward]
     duration_s: 12.0
     seeds: [11]                      # add seeds / levels for the larger sweep (opt-in, slower)
     levels:

@@ -20,7 +20,7 @@ CRIT = SECTION["criteria"]
 SHORT_S = 10.0
 START_S = SECTION["criteria"]["analysis_start_s"]
 # conditions that meet the issue-6 criteria with the default model (docs/stepping.md, "Status")
-STEPPING_OK = ["middle_sideways", "middle_forward", "hind_forward"]
+STEPPING_OK = ["middle_sideways", "middle_forward", "front_forward", "hind_forward"]
 
 
 @pytest.fixture(scope="module")
@@ -119,13 +119,20 @@ def test_pipeline_writes_summary_and_table_2_1(tmp_path, short_runs):
         half.append(p)
     section = dict(SECTION, duration_s=SHORT_S)
     out = tmp_path / "summary.tsv"
-    pipeline.summary(section, STEPPING_OK, paths, half, out)
+    # dt/4 column: the sideways run's transitions stand in for every condition's dt/4 run (no cycle of
+    # the other conditions' loops in them, so only the sideways row is within the limit)
+    quarter = [paths[0]] * len(paths)
+    pipeline.summary(section, STEPPING_OK, paths, half, out, quarter_dt_transitions=quarter)
     s = pd.read_csv(out, sep="\t")
     assert list(s.condition) == STEPPING_OK and (s.half_dt_period_rel_change == 0).all()
     assert s.meets_timestep_criterion.all()
+    assert s.quarter_dt_within_limit.tolist() == [True] + [False] * (len(paths) - 1)
+    assert s.quarter_dt_cycles.tolist() == [s.cycles[0]] + [0] * (len(paths) - 1)
     first = out.read_bytes()
-    pipeline.summary(section, STEPPING_OK, paths, half, out)
+    pipeline.summary(section, STEPPING_OK, paths, half, out, quarter_dt_transitions=quarter)
     assert out.read_bytes() == first  # byte-identical
+    with pytest.raises(ValueError, match="dt/4 transition tables"):
+        pipeline.summary(section, STEPPING_OK, paths, half, out, quarter_dt_transitions=quarter[:1])
     pipeline.table_2_1(SECTION, tmp_path / "t21.tsv")
     t21 = pd.read_csv(tmp_path / "t21.tsv", sep="\t")
     assert (t21.length_rel_error.abs() < 1e-9).all() and (t21.mass_rel_error.abs() < 1e-9).all()
@@ -155,3 +162,23 @@ def test_control_interval_must_be_a_multiple_of_the_time_step():
     with pytest.raises(ValueError, match="whole multiple"):
         simulate.RunConfig("middle_sideways", timestep_s=3e-4, control_interval_s=5e-4)
     simulate.RunConfig("middle_sideways", timestep_s=2.5e-4, control_interval_s=5e-4)  # ok: 2 steps per update
+
+
+def test_fco_velocity_lowpass_gain_is_the_exact_first_order_step_response():
+    k = simulate.lowpass_gain(5e-4, 0.05)
+    y = 0.0
+    for _ in range(100):  # 50 ms = one time constant
+        y += k * (1.0 - y)
+    assert y == pytest.approx(1.0 - np.exp(-1.0), rel=1e-12)
+    assert simulate.lowpass_gain(5e-4, 0.0) == 1.0  # tau 0: the joint velocity itself
+    with pytest.raises(ValueError, match="fco_velocity_tau_s must be >= 0"):
+        simulate.lowpass_gain(5e-4, -0.01)
+
+
+def test_front_leg_needs_the_sensed_velocity_lowpass():
+    # without the fCO low-pass the front stance ends RDF -> RLF (dashed path of Table 2.10) at dt/2:
+    # the AR/not-AR sliding mode at v_AR documented in docs/stepping.md ("Front leg")
+    cfg = pipeline.run_config(dict(SECTION, model={"fco_velocity_tau_s": 0.0}), "front_forward", duration_s=3.0,
+                              timestep_s=SECTION["timestep_s"] / 2)
+    s = analysis.summary(simulate.run(cfg).transitions, "front_forward", 3.0, start_s=START_S)
+    assert s["cycles"] >= 4 and s["conformity"] == 0.0

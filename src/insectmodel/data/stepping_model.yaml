@@ -82,3 +82,11 @@ ar_flexion_velocity_deg_s: 300.0
 hind_mirror_magnitude: false
 
 settle_s: 0.5             # all legs held before the controller starts
+
+# FT velocity as the femoral chordotonal organ senses it (AR's velocity part, Table 2.3): first-order
+# low-pass of this time constant (s; 0 = the instantaneous joint velocity).  Makes the AR/not-AR
+# switching independent of the time step.  The value is a working point, not a measured fCO
+# constant: the front leg conforms only for about 50-55 ms at v_AR 300 deg/s (45 and 60 ms fail;
+# docs/stepping.md, Gaps);
+# middle legs are unaffected, the hind leg has no velocity signal.
+fco_velocity_tau_s: 0.05

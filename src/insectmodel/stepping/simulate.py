@@ -11,6 +11,11 @@ every control update from a NumPy generator seeded explicitly:
 * angle noise: the controller senses theta * (1 + s_a * N(0,1)) for alpha, beta, gamma (and the
   FT velocity with the same relative error),
 * activation noise: the muscles receive a * (1 + s_m * N(0,1)), clipped at 0.
+
+The FT angular velocity the controller receives is the joint velocity passed through a first-order
+low-pass of time constant ``fco_velocity_tau_s`` (the femoral chordotonal organ's velocity
+response; updated at every control update, so independent of the physics time step).  The filter's
+state belongs to the sense organ; the controller itself stays memoryless (Table 2.4).
 """
 
 from __future__ import annotations
@@ -113,6 +118,18 @@ RECORD_COLUMNS = (
 )
 
 
+def lowpass_gain(interval_s: float, tau_s: float) -> float:
+    """Update gain k of the first-order low-pass y += k (x - y) sampled every interval_s.
+
+    k = 1 - exp(-interval/tau) is the exact discretisation of tau dy/dt = x - y for x held over the
+    interval (so the filter's response is independent of the physics time step); tau = 0 passes x.
+    """
+    tau_s = float(tau_s)
+    if tau_s < 0:
+        raise ValueError(f"stepping model fco_velocity_tau_s must be >= 0, got {tau_s!r}")
+    return 1.0 - math.exp(-interval_s / tau_s) if tau_s > 0 else 1.0
+
+
 def settle(s: Setup):
     """Hold all legs (stepping leg included) for settle_s."""
     m, d = s.model, s.data
@@ -157,6 +174,10 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
     na = nm = None
     t0 = d.time
     prev_state = s.controller.state
+    # FT velocity as the fCO senses it: first-order low-pass (state of the sense organ, not of
+    # the memoryless controller; docs/stepping.md "Sensed FT velocity")
+    kf = lowpass_gain(cfg.control_interval_s, s.params["fco_velocity_tau_s"])
+    gvf = None
     w0 = time.perf_counter()
     j = 0
     for k in range(n):
@@ -165,6 +186,8 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
             b_ = sens[1] * DEG
             g_ = sens[2] * DEG
             gv = sens[5] * DEG
+            gvf = gv if gvf is None else gvf + kf * (gv - gvf)
+            gv = gvf
             contact = sens[6] > gc_thr
             if noisy_a:
                 if u % chunk == 0:
