@@ -80,7 +80,12 @@ def _run(curve: str, fn, *args, **kwargs) -> FitResult:
 
 
 def fit_passive(length_mm, force_mN) -> FitResult:
-    """Eq 3.1 F = k1 exp(k2 L): least squares in force, started from the log-linear fit."""
+    """Eq 3.1 F = k1 exp(k2 L): least squares in force, started from the log-linear fit.
+
+    Parametrised as (ln k1, k2), which keeps k1 > 0 without a bound and makes the problem well
+    scaled (k1 is of order 1e-3 mN and strongly correlated with k2), so Levenberg-Marquardt converges
+    in a few iterations to tight tolerances; the minimiser is that of the least squares in force.
+    """
     L, F = _finite(length_mm, force_mN)
     n = L.size
     if n < 3:
@@ -94,17 +99,16 @@ def fit_passive(length_mm, force_mN) -> FitResult:
         raise FitFailed("fewer than 2 passive points with positive force")
     k2_0 = max(k2_0, 1e-3)
 
-    def res(p):
-        return p[0] * np.exp(p[1] * L) - F
+    def res(q):  # q = (ln k1, k2)
+        return np.exp(q[0] + q[1] * L) - F
 
-    def jac(p):
-        e = np.exp(p[1] * L)
-        return np.column_stack([e, p[0] * L * e])
+    def jac(q):
+        e = np.exp(q[0] + q[1] * L)
+        return np.column_stack([e, L * e])
 
-    sol = least_squares(res, [math.exp(lnk1_0), k2_0], jac=jac, bounds=([0.0, 0.0], [np.inf, np.inf]),
-                        x_scale=[math.exp(lnk1_0), k2_0], method="trf")
-    k1_mN, k2 = sol.x
-    if not (k1_mN > 0 and k2 > 0):
+    sol = least_squares(res, [lnk1_0, k2_0], jac=jac, method="lm", xtol=1e-12, ftol=1e-12)
+    k1_mN, k2 = math.exp(sol.x[0]), float(sol.x[1])
+    if not (sol.success and math.isfinite(k1_mN) and k1_mN > 0 and k2 > 0):
         raise FitFailed(f"fit did not converge to positive k1, k2 (k1={k1_mN * _UN_PER_MN:g} uN, k2={k2:g})")
     F_hat = k1_mN * np.exp(k2 * L)
     return FitResult("passive", n_points=n, r2=r_squared(F, F_hat),
