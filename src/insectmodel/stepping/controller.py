@@ -281,32 +281,42 @@ class StepController:
         coef = {s: tuple(tuple(float(x) for x in row) for row in c) for s, c in self._c.items()}
         ctl = self
 
-        def step(alpha, beta, gamma, gamma_vel, contact):
-            state = ctl.state
+        # The new state depends only on (state, which signals are present): resolved once per
+        # combination by applying the present signals' rows in table order, then cached.
+        cache = {}
+
+        def resolve(state, flex, ext, c, pep, aep):
             active = [False] * len(order)
-            if gamma > flex_thr:
-                active[i_flex] = True
-            if gamma < ext_thr:
-                active[i_ext] = True
-            if hind:
-                active[i_gc if contact else i_ng] = True
-            elif contact:
-                if gamma < ar_thr and -arv_thr < gamma_vel < arv_thr:
-                    active[i_gcar] = True
-                else:
-                    active[i_gcnar] = True
-            else:
-                active[i_ng] = True
-            if alpha < pep_thr:
-                active[i_pep] = True
-            if aep_thr is not None and alpha > aep_thr:
-                active[i_aep] = True
+            active[i_flex] = flex
+            active[i_ext] = ext
+            active[(i_gc, i_ng, i_gcar, i_gcnar)[c]] = True
+            active[i_pep] = pep
+            if i_aep is not None:
+                active[i_aep] = aep
+            sig = None
             for k in range(len(order)):
                 if active[k]:
                     nxt = rows[k][state]
                     if nxt != state:
-                        ctl.last_signal = order[k]
+                        sig = order[k]
                         state = nxt
+            return state, sig
+
+        def step(alpha, beta, gamma, gamma_vel, contact):
+            if hind:
+                c = 0 if contact else 1
+            elif contact:
+                c = 2 if (gamma < ar_thr and -arv_thr < gamma_vel < arv_thr) else 3
+            else:
+                c = 1
+            key = (ctl.state, gamma > flex_thr, gamma < ext_thr, c, alpha < pep_thr,
+                   aep_thr is not None and alpha > aep_thr)
+            hit = cache.get(key)
+            if hit is None:
+                hit = cache[key] = resolve(*key)
+            state, sig = hit
+            if sig is not None:
+                ctl.last_signal = sig
             ctl.state = state
             g = MIRROR_DEG - gamma if mirror_mag else gamma
             p = (g - ld0) / ldw

@@ -182,13 +182,14 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
     j = 0
     for k in range(n):
         if k % ctrl_every == 0:
-            a_ = sens[0] * DEG
-            b_ = sens[1] * DEG
-            g_ = sens[2] * DEG
-            gv = sens[5] * DEG
+            sv = sens.tolist()  # one conversion instead of one numpy scalar per signal
+            a_ = sv[0] * DEG
+            b_ = sv[1] * DEG
+            g_ = sv[2] * DEG
+            gv = sv[5] * DEG
             gvf = gv if gvf is None else gvf + kf * (gv - gvf)
             gv = gvf
-            contact = sens[6] > gc_thr
+            contact = sv[6] > gc_thr
             if noisy_a:
                 if u % chunk == 0:
                     na = 1.0 + cfg.angle_noise_rel * rng.standard_normal((chunk, 4))
