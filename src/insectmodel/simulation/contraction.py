@@ -100,7 +100,7 @@ class Simulator:
         F = self.c.se_force(self.se_length(L_ce))
         return -ce_velocity(self.c, self.d, L_ce, act, F)
 
-    def _solve_stage(self, base, hg, act, guess):
+    def _solve_stage(self, base, hg, sm: StageModel, guess):
         """Solve ``Y = base - hg * v(Y, act)`` for the CE length Y (one implicit stage).
 
         ``G(Y) = Y - base + hg v(Y)`` is strictly increasing (v grows with the CE length: G' >= 1),
@@ -109,7 +109,6 @@ class Simulator:
         Newton step that leaves a closed bracket is replaced by bisection.  Returns Y and the stage
         velocity ``(base - Y) / hg``.
         """
-        sm = StageModel(self.c, self.d, act, self.rest, self.lse_counter)
         n = base.size
         lo = np.full(n, -np.inf)
         hi = np.full(n, np.inf)
@@ -161,12 +160,18 @@ class Simulator:
 
     def _integrate(self, t, act, act_stage, L, v, Lce):
         g = GAMMA_SDIRK
+        # the activation-dependent factors of every stage at once (rows = stages), then one row per stage
+        sm = StageModel(self.c, self.d, act[:, 0], self.rest, self.lse_counter)
+        f_stage = sm.activation_factors(np.ascontiguousarray(act_stage.T))
+        f_end = sm.activation_factors(np.ascontiguousarray(act.T))
         for i in range(t.size - 1):
             h = t[i + 1] - t[i]
             # SDIRK2 (Alexander 1977): L-stable, stiffly accurate, second order
-            Y1, v1 = self._solve_stage(L, g * h, act_stage[:, i], L - g * h * v)
+            sm.set_factors([f[i] for f in f_stage])
+            Y1, v1 = self._solve_stage(L, g * h, sm, L - g * h * v)
             base2 = L - (1.0 - g) * h * v1
-            L, v = self._solve_stage(base2, g * h, act[:, i + 1], Y1 - (1.0 - g) * h * v1)
+            sm.set_factors([f[i + 1] for f in f_end])
+            L, v = self._solve_stage(base2, g * h, sm, Y1 - (1.0 - g) * h * v1)
             Lce[:, i + 1] = L
 
 

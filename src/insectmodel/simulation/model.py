@@ -193,27 +193,35 @@ class StageModel:
     def __init__(self, c: Curves, d: Damping, act, rest_mm, lse_counter_mm):
         p = c.p
         self.c, self.d, self.p = c, d, p
-        fl = c._length
-        self.freq = fl.frequency(act)  # eq 3.28
-        self.amp = fl.amplitude_of_frequency(self.freq)  # eq 3.27, limited to [0, 1]
-        self.vm = c.vmax(act)  # eq 3.35
         self.rest = rest_mm
         self.lse_c = lse_counter_mm
         self.k1 = p.k1 * 1e-3  # uN -> mN (eq 3.1)
         self.ks = p.k3 * 1e3  # N/mm^2 -> mN/mm^2 (eq 3.11)
         self.L0 = curves.FL_ZERO_LENGTH_MM
-        self.half_amp = 0.5 * self.amp
-        self.half_amp_freq = self.half_amp * self.freq
         self.two_ks = 2.0 * self.ks
         self.ds = d.lengthening_mN_s_per_mm * d.shortening_factor
         self.dl = d.lengthening_mN_s_per_mm
-        # vmax(0) = 0 (eq 3.35): keep it positive so the quadratic never degenerates (1e-9 mm/s)
-        vm = np.maximum(self.vm, 1e-9)
-        self.cw_s = p.c_pos * vm
-        self.c1w_s = p.c_pos * (1.0 + p.c_pos) * vm
         self.cw_l = p.c_neg * p.v0
         self.c1w_l = p.c_neg * (1.0 + p.c_neg) * p.v0
         self.any_isotonic = bool(np.any(np.isfinite(self.lse_c)))
+        self.set_factors(self.activation_factors(act))
+
+    def activation_factors(self, act) -> tuple[np.ndarray, ...]:
+        """The activation-dependent factors for activations ``act`` of shape (n_el,) or (n_stages, n_el):
+        (freq_act, A_act / 2, A_act freq_act / 2, c_pos vmax, c_pos (1 + c_pos) vmax)."""
+        p = self.p
+        fl = self.c._length
+        freq = fl.frequency(act)  # eq 3.28
+        amp = fl.amplitude_of_frequency(freq)  # eq 3.27, limited to [0, 1]
+        # vmax(0) = 0 (eq 3.35): keep it positive so the quadratic never degenerates (1e-9 mm/s)
+        vm = np.maximum(self.c.vmax(act), 1e-9)
+        half_amp = 0.5 * amp
+        return freq, half_amp, half_amp * freq, p.c_pos * vm, p.c_pos * (1.0 + p.c_pos) * vm
+
+    def set_factors(self, factors) -> "StageModel":
+        """Switch to another activation (a tuple from :meth:`activation_factors`, one row each)."""
+        self.freq, self.half_amp, self.half_amp_freq, self.cw_s, self.c1w_s = factors
+        return self
 
     def velocity(self, L):
         """CE shortening velocity (mm/s) balancing the SE force at CE length L, and dv/dL (1/s).
