@@ -2,6 +2,7 @@
 
 Run:  .venv/bin/python benchmarks/bench_simulation.py [--animal H] [--raw raw_data] [--fits results/fits]
       .venv/bin/python benchmarks/bench_simulation.py --stage     # the whole stage, 2 processes
+      .venv/bin/python benchmarks/bench_simulation.py --snakemake # the stage's rules through Snakemake
 
 Reports, for one 1-s trace (a 100 Hz train, muscle model from the animal's fitted parameters or,
 without them, Table 4.1), the step count and the simulated time per wall second of one simulation
@@ -96,15 +97,47 @@ def stage(raw: Path, results: Path, cfg: dict, animals: list[str], processes: in
               f"{cpu:.1f} CPU s (= {cpu / processes:.1f} s wall on {processes} idle cores)")
 
 
+def snakemake_stage(raw: Path, cores: int = 2) -> None:
+    """The chapter-5 rules through Snakemake, as a user runs them: a fresh results folder, the
+    upstream stages (validation, extraction, fits) built first and not timed, then the three
+    chapter-5 rules forced to run and timed from the Snakemake call to its exit."""
+    import subprocess
+    import sys
+    import tempfile
+
+    root = Path(__file__).resolve().parents[1]
+    exe = str(root / ".venv" / "bin" / "snakemake")
+    with tempfile.TemporaryDirectory() as tmp:
+        res = Path(tmp) / "results"
+        base = [exe, "--cores", str(cores), "--quiet", "all", "--config", f"raw_data_dir={raw}", f"results_dir={res}"]
+        target = str(res / "tables" / "table_5_1.tsv")
+        prep = subprocess.run([*base, "--", target], cwd=root, capture_output=True, text=True)
+        if prep.returncode:
+            sys.exit(f"upstream stages failed:\n{prep.stderr[-3000:]}")
+        t0 = time.perf_counter()
+        run = subprocess.run([*base, "--forcerun", "simulation_activation", "simulation_models", "simulation_summary",
+                              "--", target], cwd=root, capture_output=True, text=True)
+        wall = time.perf_counter() - t0
+        if run.returncode:
+            sys.exit(f"chapter-5 rules failed:\n{run.stderr[-3000:]}")
+        n = len(list((res / "simulation").glob("*/nrmsd.tsv")))
+        print(f"chapter-5 stage through Snakemake ({n} muscles, {cores} cores, the 2 x {n} + 1 jobs of "
+              f"simulation_activation, simulation_models and simulation_summary): {wall:.1f} s wall")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--stage", action="store_true", help="time the whole stage for the animals in --raw")
+    ap.add_argument("--snakemake", action="store_true", help="time the stage's rules through Snakemake")
     ap.add_argument("--animal", default="H")
     ap.add_argument("--raw", default="raw_data")
     ap.add_argument("--fits", default="results/fits")
     ap.add_argument("--config", default="config/config.yaml")
     a = ap.parse_args()
     cfg = yaml.safe_load(open(a.config))
+    if a.snakemake:
+        snakemake_stage(Path(a.raw).resolve())
+        return
     if a.stage:
         from insectmodel.simulation.experiments import has_physiological_data
 
