@@ -7,7 +7,7 @@
 
 generator:
   name: insectmodel.virtual_lab
-  version: "1.0.0"
+  version: "1.1.0"
 
 # --- per-animal draws (uniform ranges), seeded per animal ------------------------------
 draws:
@@ -30,6 +30,10 @@ muscle:
   passive_relaxation_time_s: [0.5, 5.0, 50.0]   # QLV branch time constants
   passive_relaxation_weights: [0.5, 0.35, 0.15] # split of (1 - g_inf) over the branches
   ce_damping_mN_s_per_mm: 0.5                    # passive damping of the contractile element
+  # slow relative fluctuation of the passive tension over the long passive trial (sec 3.3.1: "the viscous
+  # force reduction goes on for a very long time ... hard to define a steady force state"); its size is
+  # calibrated against the passive-fit R2 of the four read-outs (thesis 0.94 +- 0.04), see docs/virtual-lab.md
+  passive_fluctuation: {rel_sd: 0.13, correlation_time_s: 30.0}
 
 # --- simulated Aurora 300B lever and data acquisition -----------------------------------
 lever:

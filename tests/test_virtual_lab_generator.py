@@ -123,6 +123,24 @@ def test_passive_element_relaxes_to_eq_3_1():
     assert f < float(vm.passive_static(vm.rest + 0.15))
 
 
+def test_passive_fluctuation_has_its_size_and_correlation_time():
+    """The slow passive-tension fluctuation is a stationary Ornstein-Uhlenbeck process of the configured size:
+    ensemble sd at start and end, and the lag-tau autocorrelation e^-1 (so a wrong recursion fails)."""
+    from insectmodel.virtual_lab.generate import passive_fluctuation
+
+    pf = SETTINGS["muscle"]["passive_fluctuation"]
+    sd, tau = float(pf["rel_sd"]), float(pf["correlation_time_s"])
+    assert 0.0 < sd <= 0.2
+    t = np.arange(0.0, 3.0 * tau, 0.5)
+    rng = np.random.default_rng(5)
+    e = np.array([passive_fluctuation(t, sd, tau, rng) for _ in range(4000)])
+    assert np.std(e[:, 0]) == pytest.approx(sd, rel=0.05)
+    assert np.std(e[:, -1]) == pytest.approx(sd, rel=0.05)
+    k = int(round(tau / 0.5))
+    assert np.mean(e[:, 0] * e[:, k]) / sd**2 == pytest.approx(np.exp(-1.0), abs=0.05)
+    assert not passive_fluctuation(t, 0.0, tau, rng).any()
+
+
 def test_session_has_the_thesis_protocol():
     plans = build_session(SETTINGS, True, all_patterns(SETTINGS["patterns"]))
     protos = [p.protocol for p in plans]

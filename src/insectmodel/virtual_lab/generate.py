@@ -18,6 +18,7 @@ from typing import Any, Iterable, Mapping
 import numpy as np
 import pandas as pd
 import yaml
+from scipy.signal import lfilter
 
 from insectmodel import rawdata
 from insectmodel.muscle import HillParameters
@@ -58,6 +59,26 @@ def seed_streams(seed: int) -> tuple[np.random.SeedSequence, np.random.SeedSeque
     """(parameter draws, sensor noise) streams of one seed."""
     draws, noise = np.random.SeedSequence(int(seed)).spawn(2)
     return draws, noise
+
+
+def preparation_stream(seed: int) -> np.random.SeedSequence:
+    """Third stream of a seed: the preparation's own slow fluctuations (independent of the first two, so
+    adding it left the parameter draws and the sensor noise of every trial unchanged)."""
+    return np.random.SeedSequence(int(seed)).spawn(3)[2]
+
+
+def passive_fluctuation(t: np.ndarray, rel_sd: float, correlation_time_s: float,
+                        rng: np.random.Generator) -> np.ndarray:
+    """Slow relative fluctuation of the passive tension on the uniform grid ``t``: a stationary
+    Ornstein-Uhlenbeck process (sd ``rel_sd``, correlation time ``correlation_time_s``), exact recursion."""
+    t = np.asarray(t, float)
+    if rel_sd <= 0.0 or t.size == 0:
+        return np.zeros_like(t)
+    dt = float(t[1] - t[0]) if t.size > 1 else 1.0
+    a = float(np.exp(-dt / correlation_time_s))
+    z = rng.standard_normal(t.size)
+    z[0] *= rel_sd / (rel_sd * np.sqrt(1.0 - a * a))  # stationary start: e[0] ~ N(0, rel_sd^2)
+    return lfilter([rel_sd * np.sqrt(1.0 - a * a)], [1.0, -a], z)
 
 
 def make_animal(animal_id: str, seed: int, settings: Mapping[str, Any] | None = None,
@@ -236,6 +257,11 @@ def simulate_session(va: VirtualAnimal, seed: int, noise: bool = True, settings:
     for p in wanted:
         if p.protocol == "passive_stretch":
             t, x, f = simulate_passive(p, vm, lever)
+            # slow fluctuation of the passive tension (a property of the preparation, so also in the
+            # noise-free recording): scatter of the quasi-steady read-outs (docs/virtual-lab.md)
+            pf = settings["muscle"]["passive_fluctuation"]
+            f = f * (1.0 + passive_fluctuation(t, float(pf["rel_sd"]), float(pf["correlation_time_s"]),
+                                               np.random.default_rng(preparation_stream(seed))))
             sims[p.trial_id] = SimulatedTrial(p, t, x, f)
     batch1 = [p for p in plans if p.protocol not in ("passive_stretch", "quick_release")
               and (p in wanted or p in ref)]

@@ -20,7 +20,9 @@ def _mean(tr: rawdata.Trace, t0: float, t1: float, col: str = "force_mN") -> flo
 
 
 def passive_dynamics(animal: rawdata.Animal) -> pd.DataFrame:
-    """Per stretch of the passive protocol: peak force, force 10 s later, read-out force, peak/read-out."""
+    """Per stretch of the passive protocol: peak force, force 2 s and 10 s later, read-out force, peak/read-out,
+    and the relative decline from 2 s to 10 s after the ramp (slow relaxation, measured within 8 s so that the
+    slow passive-tension fluctuation, correlation time 30 s, hardly enters)."""
     row = animal.trials_of("passive_stretch").iloc[0]
     tr = animal.trace(row["trial_id"])
     reads = [float(x.strip().rstrip(" s")) for x in str(row["notes"]).split("read-outs at")[1].split(",")]
@@ -33,10 +35,12 @@ def passive_dynamics(animal: rawdata.Animal) -> pd.DataFrame:
         te = float(tr.time_s[e[-1]])
         w = (tr.time_s >= te - 0.5) & (tr.time_s < te + 2.0)
         peak = float(np.max(tr.force_mN[w]))
+        f2 = _mean(tr, te + 1.9, te + 2.1)
         f10 = _mean(tr, te + 9.9, te + 10.1)
         fr = _mean(tr, r - 0.1, r + 0.1)
-        out.append({"step": k, "ramp_end_s": te, "peak_mN": peak, "after_10s_mN": f10, "readout_mN": fr,
-                    "peak_over_readout": peak / fr, "relaxed_in_10s": (peak - f10) / (peak - fr)})
+        out.append({"step": k, "ramp_end_s": te, "peak_mN": peak, "after_2s_mN": f2, "after_10s_mN": f10,
+                    "readout_mN": fr, "peak_over_readout": peak / fr, "relaxed_in_10s": (peak - f10) / (peak - fr),
+                    "decline_2_to_10s": (f2 - f10) / f2})
     return pd.DataFrame(out)
 
 
