@@ -67,3 +67,30 @@ def test_power_law_and_force_difference_helpers():
     assert force_difference_fa(t.A.median(), t.B.max()) > force_difference_fa(t.A.median(), t.B.min())
     d = force_difference_fl(np.linspace(t.curv_hyp.min(), t.curv_hyp.max(), 5))
     assert d[-1] < d[1]
+
+
+def test_force_length_r2_per_level_as_the_thesis_reports_it():
+    """Section 3.3.4 reports the R^2 of eq 3.29 fitted to each activation level alone: the quality table
+    has one row per level (equal to a stand-alone one-level fit), and the R^2 summary pools them."""
+    from insectmodel.fitting.curve_fits import fit_freq_one_level
+
+    p = HillParameters.from_table_4_1("B")
+    pts = points_from_parameters(p, noise_rel=0.03, seed=5)
+    fit = fit_animal(pts, "B", FitSettings(bootstrap_replicates=0))
+    q = fit.quality.set_index("curve")
+    fl = pts[pts.curve == "force_length"]
+    for act, name in ((0.2, "force_length_level_40Hz"), (0.4, "force_length_level_80Hz")):
+        m = np.isclose(fl.activation, act)
+        _, r2 = fit_freq_one_level(fl.length_mm[m], fl.force_mN[m] / fit.chain.params["Fmax"])
+        assert q.loc[name, "r2"] == pytest.approx(r2, rel=1e-12)
+        assert q.loc[name, "n_points"] == m.sum()
+    # the final one-curv_hyp model over both levels is its own row, with its own number
+    assert q.loc["force_length", "n_points"] == len(fl)
+    assert q.loc["force_length", "r2"] not in (q.loc["force_length_level_40Hz", "r2"], q.loc["force_length_level_80Hz", "r2"])
+    other = fit_animal(points_from_parameters(HillParameters.from_table_4_1("H"), noise_rel=0.03, seed=6), "H",
+                       FitSettings(bootstrap_replicates=0)).quality
+    s = T.r2_summary({"B": fit.quality, "H": other}).set_index("curve")
+    per_level = pd.concat([qq[qq.curve.str.startswith("force_length_level_")] for qq in (fit.quality, other)])
+    assert s.loc["force_length_per_level", "n"] == 4
+    assert s.loc["force_length_per_level", "mean"] == pytest.approx(per_level.r2.mean())
+    assert s.loc["force_length_per_level", "sd"] == pytest.approx(per_level.r2.std(ddof=1))

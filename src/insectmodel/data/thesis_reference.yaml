@@ -38,7 +38,9 @@ r2_summary_chapter_3:
   source: "sections 3.3.1-3.3.5"
   passive: {mean: 0.94, sd: 0.04}
   force_activation: {mean: 0.9991, sd: 0.001}
-  force_length: {mean: 0.96, sd: 0.03}
+  # section 3.3.4: eq 3.29 fitted to each activation level's four points by its own curv_hyp ("good fits to
+  # the data in Figs. 3.12a (R^2 = 0.83) and 3.12b (R^2 = 0.91) ... mean R^2 = 0.96 +- 0.03"): per-level fits
+  force_length_per_level: {mean: 0.96, sd: 0.03}
   force_velocity_40Hz: {mean: 0.994, sd: 0.007}
   force_velocity_60Hz: {mean: 0.997, sd: 0.007}
   force_velocity_80Hz: {mean: 0.998, sd: 0.003}

@@ -110,6 +110,9 @@ class ChainFit:
     fv_levels: dict[float, FitResult] = field(default_factory=dict)
 
 
+FORCE_LENGTH_LEVEL_PREFIX = "force_length_level_"  # quality rows of the per-level eq 3.29 fits
+
+
 def _level_name(act: float) -> str:
     return f"force_velocity_{act * FULL_ACTIVATION_FREQUENCY_HZ:g}Hz"
 
@@ -345,6 +348,16 @@ def fit_animal(points: pd.DataFrame, animal: str, settings: FitSettings | None =
         if c == f"series_elastic_{settings.k3_source}" and r.ok:
             reason = (reason + "; " if reason else "") + "feeds k3 of the model"
         q.append({"curve": c, "status": r.status, "reason": reason, "n_points": r.n_points, "r2": r.r2})
+        if c == "force_length" and r.ok:
+            # Section 3.3.4: eq 3.29 fitted to each activation level's points alone, by that level's own
+            # curv_hyp: the fits whose R^2 the thesis reports (0.83 and 0.91 for the two levels of
+            # Fig 3.12, mean 0.96 +- 0.03); the row above is the final model with one curv_hyp (eq 3.28).
+            ex = r.extra
+            for lev, r2_lev, n_lev in zip(ex["levels"], ex["r2_each"], ex["n_each"]):
+                q.append({"curve": f"{FORCE_LENGTH_LEVEL_PREFIX}{lev * FULL_ACTIVATION_FREQUENCY_HZ:g}Hz",
+                          "status": "ok", "n_points": int(n_lev), "r2": float(r2_lev),
+                          "reason": "eq 3.29 fitted to this activation level alone (its own curv_hyp), "
+                                    "section 3.3.4"})
     quality = pd.DataFrame(q, columns=["curve", "status", "reason", "n_points", "r2"])
 
     inter = []

@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 from scipy.stats import spearmanr
 
-from insectmodel.fitting.animal import load_parameter_table
+from insectmodel.fitting.animal import FORCE_LENGTH_LEVEL_PREFIX, load_parameter_table
 from insectmodel.muscle.parameters import TABLE_4_1_COLUMNS
 from insectmodel.reference import item
 
@@ -60,6 +60,7 @@ R2_CURVES = {
     "passive": "passive",
     "force_activation": "force_activation",
     "force_length": "force_length",
+    "force_length_per_level": "force_length_per_level",
     "force_velocity_40Hz": "force_velocity_40Hz",
     "force_velocity_60Hz": "force_velocity_60Hz",
     "force_velocity_80Hz": "force_velocity_80Hz",
@@ -73,11 +74,16 @@ def r2_summary(quality: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
     """Mean and SD of R^2 per curve across animals (successful fits only), with n and the range."""
     rows = []
     allq = pd.concat([q.assign(animal=a) for a, q in sorted(quality.items())], ignore_index=True)
+    # force_length_per_level pools the per-level eq 3.29 fits of every animal (both activation levels):
+    # the R^2 of section 3.3.4 (mean 0.96 +- 0.03); force_length is the final one-curv_hyp model
+    per_level = allq["curve"].str.startswith(FORCE_LENGTH_LEVEL_PREFIX)
+    pooled = {"force_length_per_level": per_level}
     curves = list(R2_CURVES) + sorted(set(allq["curve"]) - set(R2_CURVES) - {"force_velocity_lengthening"})
     for c in curves:
-        g = allq[(allq["curve"] == c) & (allq["status"] == "ok")]
+        sel = pooled.get(c, allq["curve"] == c)
+        g = allq[sel & (allq["status"] == "ok")]
         r2 = pd.to_numeric(g["r2"], errors="coerce").dropna()
-        n_failed = int(((allq["curve"] == c) & (allq["status"] != "ok")).sum())
+        n_failed = int((sel & (allq["status"] != "ok")).sum())
         if r2.empty and n_failed == 0:
             continue
         rows.append(dict(curve=c, mean=float(r2.mean()) if len(r2) else math.nan,
