@@ -101,7 +101,8 @@ def test_failure_fixtures_raise_specific_errors(name, where, problem):
 
 def test_micrometre_and_gram_units_are_converted_with_warnings():
     with pytest.warns(UserWarning) as rec:
-        d = read_ddf(FIX / "length_in_um_force_in_g.ddf")  # latin-1 encoded µm
+        # rest_position_mm=0: the absolute AI0 position (the default rule would take the constant away)
+        d = read_ddf(FIX / "length_in_um_force_in_g.ddf", rest_position_mm=0)  # latin-1 encoded µm
     msgs = [str(w.message) for w in rec]
     assert any("AI0 length converted from µm to mm" in m for m in msgs)
     assert any("AI1 force converted from g to mN" in m for m in msgs)
@@ -112,7 +113,7 @@ def test_micrometre_and_gram_units_are_converted_with_warnings():
 
 def test_length_relative_to_reference_length():
     with pytest.warns(UserWarning, match="Lo to mm"):
-        d = read_ddf(FIX / "length_in_Lo.ddf")
+        d = read_ddf(FIX / "length_in_Lo.ddf", rest_position_mm=0)
     assert d.reference["length_mm"] == 2.5
     np.testing.assert_allclose(d.trace.length_mm, 0.2 * 0.1 * 2.5)
 
@@ -185,7 +186,7 @@ def test_write_read_round_trip_and_reproducible_bytes(tmp_path):
     write_ddf(tr, p1, stimulation=settings, comments="round trip")
     write_ddf(tr, p2, stimulation=settings, comments="round trip")
     assert p1.read_bytes() == p2.read_bytes()
-    d = read_ddf(p1)
+    d = read_ddf(p1, rest_position_mm=0)
     assert d.sample_rate_hz == pytest.approx(2000.0)
     np.testing.assert_allclose(d.trace.time_s, tr.time_s, atol=1e-12)
     np.testing.assert_allclose(d.trace.length_mm, tr.length_mm, atol=1e-6)  # 1 mm/V, 6 decimals
@@ -258,3 +259,122 @@ def test_stim_flag_column_and_nonzero_tads(tmp_path):
     np.testing.assert_array_equal(d.trace.length_mm, np.zeros(40))  # not applied
     with pytest.raises(RawDataError, match="no stimulation column 'AI9'"):
         read_ddf(FIX / "twitch.ddf", stim_channel="AI9")
+
+
+# ---- real-rig options (issue 12) ---------------------------------------------------------------
+
+
+def _absolute_twitch(tmp_path, rest=-6.0, invert=False, gear_ratio=1.0, zero_row=True, protocol=None):
+    """A twitch written in a real lever's frame (absolute AI0, optional sign and gear ratio)."""
+    tr = read_ddf(FIX / "twitch.ddf").trace
+    length = np.where(tr.time_s >= 0.012, -0.05, 0.0)  # the muscle shortens 50 um after the stimulus
+    tr = Trace(tr.time_s, length, tr.force_mN, tr.stim_V, "abs")
+    p = tmp_path / "abs.ddf"
+    write_ddf(tr, p, stimulation={"stim_kind": "single_pulse", "stim_onset_s": 0.01, "stim_pulse_width_ms": 0.5},
+              protocol=protocol,
+              lever={"rest_position_mm": rest, "invert_position": invert, "gear_ratio": gear_ratio},
+              terminal_zero_row=zero_row)
+    return p, tr
+
+
+def test_terminal_zero_row_is_dropped_with_a_note(tmp_path):
+    p, tr = _absolute_twitch(tmp_path)
+    text = p.read_text().splitlines()
+    assert text[-1].startswith("40\t0.000000") and text[-1].endswith("\t0")
+    d = read_ddf(p)
+    assert d.trace.n == 40 and len(d.data_volts) == 40  # the 41st row is gone
+    assert len(d.notes) == 1 and f"line {len(text)}: dropped the terminal all-zero sample 40" in d.notes[0]
+    assert "Stop is at 0.04 s = sample 40" in d.notes[0]
+    assert d.trace.settings["notes"] == d.notes
+    # a trace whose last two rows are zero is a recording of zeros, not the DMC's end row: kept
+    zero = "\t".join(["0.000000"] * 10) + "\t0"
+    q = _edit(tmp_path, "zeros.ddf", lambda L: [l for l in L if l.strip()][:-1] + ["39\t" + zero, "40\t" + zero])
+    d = read_ddf(q, rest_position_mm=0)
+    assert d.trace.n == 41 and d.notes == []
+
+
+def test_rest_position_default_rule_invert_and_gear_ratio(tmp_path):
+    p, tr = _absolute_twitch(tmp_path, rest=-6.0)
+    d = read_ddf(p)  # default: mean AI0 before the first action (the twitch at 0.01 s: samples 0..9)
+    assert d.lever["rest_position_mm"] == pytest.approx(-6.0)
+    assert "10 samples before the first action (Stimulus-Twitch, line 17, at 0.01 s)" in d.lever["rest_rule"]
+    np.testing.assert_allclose(d.trace.length_mm, tr.length_mm, atol=1e-9)
+    raw = read_ddf(p, rest_position_mm=0)  # the absolute position, as the file has it
+    np.testing.assert_allclose(raw.trace.length_mm, tr.length_mm - 6.0, atol=1e-9)
+    given = read_ddf(p, rest_position_mm=-5.9)
+    np.testing.assert_allclose(given.trace.length_mm, tr.length_mm - 0.1, atol=1e-9)
+    assert given.lever["rest_rule"] == "given"
+    # a lever whose position grows when the muscle shortens, behind a 2:1 gear
+    p2, _ = _absolute_twitch(tmp_path, rest=3.0, invert=True, gear_ratio=2.0)
+    lines = p2.read_text().splitlines()
+    ai0_after = float(lines[23 + 20].split("\t")[1])
+    assert ai0_after == pytest.approx(3.0 + 0.05 * 2.0)  # lever frame: +0.1 mm for a 0.05 mm shortening
+    d2 = read_ddf(p2, invert_position=True, gear_ratio=2.0)
+    np.testing.assert_allclose(d2.trace.length_mm, tr.length_mm, atol=1e-9)
+    np.testing.assert_allclose(d2.trace.force_mN, tr.force_mN, atol=2 * 50 * 1e-6)
+    # without the options the same file reads as a lengthening of 0.1 mm and half the force
+    plain = read_ddf(p2)
+    np.testing.assert_allclose(plain.trace.length_mm, -2.0 * tr.length_mm, atol=1e-9)
+    np.testing.assert_allclose(plain.trace.force_mN, tr.force_mN / 2.0, atol=50 * 1e-6)
+    for bad, match in [({"gear_ratio": 0.0}, "gear_ratio must be a positive number"),
+                       ({"rest_position_mm": "middle"}, "rest_position_mm must be a number"),
+                       ({"rest_position_mm": math.nan}, "must be a finite number"),
+                       ({"invert_position": "yes"}, "invert_position must be true or false")]:
+        with pytest.raises(RawDataError, match=match):
+            read_ddf(p2, **bad)
+
+
+def test_rest_position_cannot_be_taken_when_the_lever_moves_at_time_zero(tmp_path):
+    p, _ = _absolute_twitch(tmp_path, protocol=[(0.0, "Step", "Length Out", (-0.05,)),
+                                                (0.0, "Stimulus-Twitch", "Stimulator", (0.01, 0.5)),
+                                                (0.04, "Stop", "", ())])
+    with pytest.raises(RawDataError, match=r"protocol array line 17: cannot take the rest position from the start "
+                                           r"of the recording: the first action \(Step on Length Out\) is at 0 s"):
+        read_ddf(p)
+    d = read_ddf(p, rest_position_mm=-6.0)
+    assert d.lever_commands()[0].params == {"amplitude": -0.05}
+
+
+def test_protocol_timing_counts_sine_wave_and_ramp_durations(tmp_path):
+    tr = _synthetic_trace(rate=2000.0, n=800)
+    p = tmp_path / "wl.ddf"
+    # the layout of workloopR's work-loop file: the sine wave (6 cycles at 28 Hz = 0.2143 s) delays the next steps
+    write_ddf(tr, p, protocol=[(0.0, "Stimulus-Train", "Stimulator", (0.012, 300, 0.2, 4, 28)),
+                               (0.01, "Sine Wave", "Length Out", (28, 3.15, 6)),
+                               (0.0, "Stimulus-Train", "Stimulator", (0, 0, 0, 0, 0)),
+                               (0.02, "Ramp", "Length Out", (-0.1, 0.05)),
+                               (0.01, "Step", "Force Out", (12.0,)),
+                               (0.02, "Stop", "", ())])
+    d = read_ddf(p, rest_position_mm=0)
+    sine = 6 / 28
+    starts = [s.start_s for s in d.protocol]
+    assert starts == pytest.approx([0.0, 0.01, 0.01 + sine, 0.03 + sine, 0.03 + sine + 0.05 + 0.01,
+                                    0.03 + sine + 0.06 + 0.02])
+    assert [s.duration_s for s in d.protocol] == pytest.approx([0, sine, 0, 0.05, 0, 0])
+    assert d.protocol[3].params == {"amplitude": -0.1, "duration_s": 0.05}
+    assert [s.action for s in d.lever_commands()] == ["Sine Wave", "Ramp", "Step"]
+    np.testing.assert_allclose(d.stimulus_pulse_times(), 0.012 + np.arange(4) / 300)
+
+
+@pytest.mark.parametrize("edit, where, problem", [
+    (lambda L: [l.replace("Sample Frequency (Hz): 1000", "Sample Frequency (Hz): 1e-300") for l in L],
+     "line 2", "sample frequency 1e-300 Hz is not plausible"),
+    (lambda L: [l.replace("Sample Frequency (Hz): 1000", "Sample Frequency (Hz): inf") for l in L],
+     "line 2", "sample frequency inf Hz is not plausible"),
+    (lambda L: [l.replace("0.040000\tStop", "-0.040000\tStop") for l in L],
+     "line 18", "protocol wait time must be a finite number >= 0 s, got '-0.040000'"),
+    (lambda L: [l.replace("0.040000\tStop", "nan\tStop") for l in L],
+     "line 18", "protocol wait time must be a finite number >= 0 s, got 'nan'"),
+    (lambda L: L[:29] + [L[29].replace("\t0.050000\t", "\tNaN\t", 1)] + L[30:],
+     "line 30, channel 'AI1'", "sample 6 is not a finite number (nan)"),
+    (lambda L: L[:30] + [L[30].split("\t", 1)[0] + "\tinf\t" + L[30].split("\t", 2)[2]] + L[31:],
+     "line 31, channel 'AI0'", "sample 7 is not a finite number (inf)"),
+    (lambda L: [l.replace(".01,.5", "inf,.5") for l in L],
+     "line 17", "Stimulus-Twitch: parameter is not finite: offset_s=inf"),
+])
+def test_non_finite_and_implausible_values_are_errors_at_read_time(tmp_path, edit, where, problem):
+    p = _edit(tmp_path, "bad.ddf", edit)
+    with pytest.raises(RawDataError) as ei:
+        read_ddf(p)
+    assert ei.value.where == where
+    assert problem in ei.value.problem

@@ -30,9 +30,30 @@ scaling). AI0 is the lever position (length, mm), AI1 the force (mN); the stimul
 frequency. Non-standard length/force units are converted explicitly with a warning
 (:data:`LENGTH_UNITS`, :data:`FORCE_UNITS`; ``Lo``/``Ref`` need the file's reference length/force).
 
-The protocol array is parsed into :class:`ProtocolStep` objects; each step starts at the sum of
-all waits up to and including its own (the DMC waits are counted from the start of the
-previous action, so a tetanus does not delay the next step). Protocol time 0 = sample 0.
+The protocol array is parsed into :class:`ProtocolStep` objects. A step's wait counts from the
+*end* of the previous step: stimulator actions (twitch, tetanus, train) run on the stimulator
+and take no protocol time, a ``Sine Wave`` takes ``cycles / frequency`` and a ``Ramp`` its
+duration; so ``start = previous start + previous duration + own wait``. Evidence: the three DMC
+v5.3 files of workloopR end (``Stop``) at sample 4000 (twitch: 0.4 s), 7500 (tetanus: 0.75 s,
+although its tetanus lasts until 0.181 s) and 3243 (work loop: 0.01 + 6/28 + 0.1 s, the sine
+wave's 0.2143 s counted). Protocol time 0 = sample 0.
+
+Lever frame (real rigs). AI0 is the *absolute* lever position. The trace's ``length_mm`` is
+the muscle length relative to rest length::
+
+    length_mm = sign * (AI0_mm - rest_position_mm) / gear_ratio      sign = -1 if inverted
+    force_mN  = AI1_mN * gear_ratio
+
+(the gear-ratio correction of workloopR's ``fix_GR``: position / GR, force * GR; ``invert``
+as its ``invert_position``). ``rest_position_mm`` is the AI0 position at rest length as the
+file records it; the default rule (``"start"``) takes the mean AI0 over the samples before the
+protocol's first action (first stimulus pulse or first lever command). On the three workloopR
+files this is the position the twitch and tetanus are recorded at and the centre of the work
+loop's sine wave. A file whose first action is a lever command at 0 s has no such samples and
+needs the rest position given (an error says so).
+
+The DMC writes one all-zero sample after the last recorded one (every channel 0 V, at the
+``Stop`` time); it is dropped and ``DdfFile.notes`` says so.
 """
 
 from __future__ import annotations
@@ -73,11 +94,19 @@ PROTOCOL_ACTIONS: dict[str, tuple[str, ...] | None] = {
     "Stimulus-Tetanus": ("offset_s", "frequency_hz", "pulse_width_ms", "duration_s"),
     "Stimulus-Train": ("offset_s", "frequency_hz", "pulse_width_ms", "pulses", "train_frequency_hz"),
     "Sine Wave": ("frequency_hz", "amplitude", "cycles"),
-    "Ramp": None,
-    "Step": None,
+    "Ramp": ("amplitude", "duration_s"),
+    "Step": ("amplitude",),
     "Stop": (),
 }
 STIMULUS_ACTIONS = ("Stimulus-Twitch", "Stimulus-Tetanus", "Stimulus-Train")
+# Lever commands: on port "Length Out" the amplitude is a length change (mm, lever frame,
+# relative to the position before the command); on port "Force Out" a Step is a force command
+# (mN, lever frame) that puts the lever into force control from its start time.
+LEVER_ACTIONS = ("Sine Wave", "Ramp", "Step")
+LENGTH_PORT = "Length Out"
+FORCE_PORT = "Force Out"
+MIN_SAMPLE_RATE_HZ = 1.0  # plausible DMC sample frequencies
+MAX_SAMPLE_RATE_HZ = 1e6
 
 
 @dataclass
@@ -86,15 +115,16 @@ class ProtocolStep:
 
     line: int  # 1-based line in the file
     wait_s: float
-    start_s: float  # cumulative protocol time at which the action starts
+    start_s: float  # protocol time at which the action starts (see the module docstring)
     action: str
     port: str
     values: tuple[float, ...]
     params: dict[str, float] = field(default_factory=dict)
+    duration_s: float = 0.0  # protocol time the action takes before the next wait starts
 
     def as_dict(self) -> dict[str, Any]:
-        return {"line": self.line, "wait_s": self.wait_s, "start_s": self.start_s, "action": self.action,
-                "port": self.port, "values": list(self.values), **self.params}
+        return {"line": self.line, "wait_s": self.wait_s, "start_s": self.start_s, "duration_s": self.duration_s,
+                "action": self.action, "port": self.port, "values": list(self.values), **self.params}
 
 
 @dataclass
@@ -108,9 +138,32 @@ class DdfFile:
     calibration: pd.DataFrame  # index = channel; columns units, scale, offset_V (+ tad)
     comments: str
     protocol: list[ProtocolStep]
-    data_volts: pd.DataFrame  # Sample, AI0..AO1, Stim as in the file (volts)
+    data_volts: pd.DataFrame  # Sample, AI0..AO1, Stim as in the file (volts; terminal zero row dropped)
     trace: Trace
     conversions: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)  # e.g. the dropped terminal zero row
+    lever: dict[str, Any] = field(default_factory=dict)  # rest_position_mm, rest_rule, invert_position, gear_ratio
+
+    def active_stimuli(self) -> list[ProtocolStep]:
+        return [s for s in self.protocol if s.action in STIMULUS_ACTIONS and _stim_active(s)]
+
+    def lever_commands(self) -> list[ProtocolStep]:
+        return [s for s in self.protocol if s.action in LEVER_ACTIONS]
+
+    def stimulus_pulse_times(self) -> "np.ndarray":
+        """Pulse times (s) the protocol array commands, in order (every active stimulus step)."""
+        out: list[float] = []
+        for s in self.active_stimuli():
+            p = s.params
+            t0 = s.start_s + p["offset_s"]
+            if s.action == "Stimulus-Twitch":
+                out.append(t0)
+            elif s.action == "Stimulus-Tetanus":
+                n = int(round(p["duration_s"] * p["frequency_hz"]))
+                out.extend(t0 + np.arange(n) / p["frequency_hz"])
+            else:
+                out.extend(t0 + np.arange(int(p["pulses"])) / p["frequency_hz"])
+        return np.asarray(out, dtype=float)
 
     def stimulation_settings(self) -> dict[str, Any]:
         """The protocol array as trial-sheet stimulation settings (docs/raw-data-format.md).
@@ -176,9 +229,38 @@ def _header_number(path: Path, lineno: int, line: str, label: str) -> float:
         raise RawDataError(path, f"line {lineno}", f"{label}: expected a number, got {rest.strip()!r}") from None
 
 
-def read_ddf(path: Path | str, stim_channel: str = STIM_CHANNEL) -> DdfFile:
-    """Read an Aurora DMC v5.x ``.ddf`` file; errors name file, line and problem."""
+def lever_frame(rest_position_mm: float | str | None = "start", invert_position: bool = False,
+                gear_ratio: float = 1.0, *, where: Path | str = "read_ddf", place: str | None = None) -> dict[str, Any]:
+    """Checked lever options (see the module docstring); errors name ``where``/``place``."""
+    if rest_position_mm is None:
+        rest_position_mm = "start"
+    if isinstance(rest_position_mm, str):
+        if rest_position_mm != "start":
+            raise RawDataError(where, place, f"rest_position_mm must be a number (mm, the AI0 position at rest "
+                                             f"length) or 'start', got {rest_position_mm!r}")
+    elif isinstance(rest_position_mm, bool) or not isinstance(rest_position_mm, (int, float)) \
+            or not math.isfinite(rest_position_mm):
+        raise RawDataError(where, place, f"rest_position_mm must be a finite number or 'start', got {rest_position_mm!r}")
+    if not isinstance(invert_position, bool):
+        raise RawDataError(where, place, f"invert_position must be true or false, got {invert_position!r}")
+    if isinstance(gear_ratio, bool) or not isinstance(gear_ratio, (int, float)) or not (math.isfinite(gear_ratio)
+                                                                                         and gear_ratio > 0):
+        raise RawDataError(where, place, f"gear_ratio must be a positive number, got {gear_ratio!r}")
+    rp = rest_position_mm if isinstance(rest_position_mm, str) else float(rest_position_mm)
+    return {"rest_position_mm": rp, "invert_position": invert_position, "gear_ratio": float(gear_ratio)}
+
+
+def read_ddf(path: Path | str, stim_channel: str = STIM_CHANNEL, *, rest_position_mm: float | str | None = "start",
+             invert_position: bool = False, gear_ratio: float = 1.0) -> DdfFile:
+    """Read an Aurora DMC v5.x ``.ddf`` file; errors name file, line and problem.
+
+    ``rest_position_mm``: the AI0 position (mm) at rest length, or ``"start"`` (default: the mean
+    position before the protocol's first action); ``invert_position``: the lever's position
+    increases when the muscle shortens; ``gear_ratio``: lever gear ratio (position / GR, force *
+    GR). See the module docstring.
+    """
     path = Path(path)
+    opts = lever_frame(rest_position_mm, invert_position, gear_ratio, where=path)
     if not path.is_file():
         raise RawDataError(path, None, "trace file is missing")
     raw = path.read_bytes()
@@ -201,8 +283,10 @@ def read_ddf(path: Path | str, stim_channel: str = STIM_CHANNEL) -> DdfFile:
 
     i_freq = find("Sample Frequency (Hz)")
     rate = _header_number(path, i_freq + 1, lines[i_freq], "Sample Frequency (Hz)")
-    if not rate > 0 or not math.isfinite(rate):
-        raise RawDataError(path, f"line {i_freq + 1}", f"sample frequency must be positive, got {rate:g}")
+    if not (math.isfinite(rate) and MIN_SAMPLE_RATE_HZ <= rate <= MAX_SAMPLE_RATE_HZ):
+        raise RawDataError(path, f"line {i_freq + 1}", f"sample frequency {rate:g} Hz is not plausible for a DMC "
+                                                      f"recording (expected {MIN_SAMPLE_RATE_HZ:g} Hz to "
+                                                      f"{MAX_SAMPLE_RATE_HZ:g} Hz)")
     reference = {}
     for key, label in (("area_mm2", "Reference Area"), ("force_mN", "Reference Force"),
                        ("length_mm", "Reference Length")):
@@ -216,11 +300,13 @@ def read_ddf(path: Path | str, stim_channel: str = STIM_CHANNEL) -> DdfFile:
     calibration = _parse_calibration(path, lines, i_cal, i_com)
     comments = "\n".join(lines[i_com + 1:i_prot]).strip("\n")
     protocol = _parse_protocol(path, lines, i_prot, i_data)
-    data = _parse_data(path, lines, i_data)
+    data, first_line = _parse_data(path, lines, i_data)
+    notes: list[str] = []
+    data = _drop_terminal_zero_row(data, first_line, protocol, rate, notes)
 
     conversions: list[str] = []
-    length = _convert(path, data, calibration, LENGTH_CHANNEL, "length", "mm", LENGTH_UNITS,
-                      reference["length_mm"], "Reference Length", conversions)
+    position = _convert(path, data, calibration, LENGTH_CHANNEL, "length", "mm", LENGTH_UNITS,
+                        reference["length_mm"], "Reference Length", conversions)
     force = _convert(path, data, calibration, FORCE_CHANNEL, "force", "mN", FORCE_UNITS,
                      reference["force_mN"], "Reference Force", conversions)
     if stim_channel not in data.columns:
@@ -229,14 +315,76 @@ def read_ddf(path: Path | str, stim_channel: str = STIM_CHANNEL) -> DdfFile:
     if stim_channel == "Stim":  # the DMC TTL flag column (0/1): map to a 5 V TTL level
         stim = stim * 5.0
     time = data["Sample"].to_numpy(dtype=float) / rate
-    settings = {"ddf_version": version, "protocol": [s.as_dict() for s in protocol]}
+    rest, rule = _rest_position(path, opts["rest_position_mm"], position, time, protocol)
+    sign = -1.0 if opts["invert_position"] else 1.0
+    gr = opts["gear_ratio"]
+    length = sign * (position - rest) / gr
+    if gr != 1.0:
+        force = force * gr
+    lever = {"rest_position_mm": rest, "rest_rule": rule, "invert_position": opts["invert_position"],
+             "gear_ratio": gr}
+    settings = {"ddf_version": version, "protocol": [s.as_dict() for s in protocol], "lever": dict(lever),
+                "notes": list(notes)}
     trace = Trace(time, length, force, stim, str(path), settings)
-    ddf = DdfFile(path, version, rate, reference, calibration, comments, protocol, data, trace, conversions)
+    ddf = DdfFile(path, version, rate, reference, calibration, comments, protocol, data, trace, conversions,
+                  notes, lever)
     try:
         trace.settings["stimulation"] = ddf.stimulation_settings()
     except RawDataError as exc:  # a valid recording; only the one-row summary is impossible
         trace.settings["stimulation_error"] = str(exc)
     return ddf
+
+
+def _first_action(protocol: list[ProtocolStep]) -> tuple[float, ProtocolStep] | None:
+    """(time, step) of the protocol's first action: a stimulus pulse or a lever command."""
+    times = []
+    for st in protocol:
+        if st.action in STIMULUS_ACTIONS and _stim_active(st):
+            times.append((st.start_s + st.params["offset_s"], st.line, st))
+        elif st.action in LEVER_ACTIONS:
+            times.append((st.start_s, st.line, st))
+    if not times:
+        return None
+    t, _, st = min(times, key=lambda x: (x[0], x[1]))
+    return t, st
+
+
+def _rest_position(path: Path, given: float | str, position: np.ndarray, time: np.ndarray,
+                   protocol: list[ProtocolStep]) -> tuple[float, str]:
+    if not isinstance(given, str):
+        return float(given), "given"
+    first = _first_action(protocol)
+    if first is None:
+        return float(np.mean(position)), f"start: mean AI0 of all {position.size} samples (no protocol action)"
+    t_first, st = first
+    before = time < t_first - 1e-12
+    n = int(before.sum())
+    if n == 0:
+        raise RawDataError(path, f"protocol array line {st.line}",
+                           f"cannot take the rest position from the start of the recording: the first action "
+                           f"({st.action} on {st.port or 'the stimulator'}) is at {t_first:g} s, before any sample; "
+                           "give the lever's rest position (read_ddf rest_position_mm, metadata "
+                           "lever.rest_position_mm)")
+    return float(np.mean(position[before])), (f"start: mean AI0 of the {n} samples before the first action "
+                                              f"({st.action}, line {st.line}, at {t_first:g} s)")
+
+
+def _drop_terminal_zero_row(data: pd.DataFrame, first_line: int, protocol: list[ProtocolStep], rate: float,
+                            notes: list[str]) -> pd.DataFrame:
+    """Drop the all-zero sample the DMC writes after the last recorded one (noted)."""
+    if len(data) < 2:
+        return data
+    chans = [c for c in data.columns if c != "Sample"]
+    last = data[chans].iloc[-1].to_numpy(dtype=float)
+    prev = data[chans].iloc[-2].to_numpy(dtype=float)
+    if np.any(last != 0.0) or np.all(prev == 0.0):
+        return data
+    sample = int(data["Sample"].iloc[-1])
+    stop = [s for s in protocol if s.action == "Stop"]
+    at = f"; the protocol's Stop is at {stop[-1].start_s:.6g} s = sample {stop[-1].start_s * rate:.6g}" if stop else ""
+    notes.append(f"line {first_line + len(data) - 1}: dropped the terminal all-zero sample {sample} "
+                 f"(every channel 0 V: the DMC's end-of-recording row, not a measurement{at})")
+    return data.iloc[:-1].reset_index(drop=True)
 
 
 def _cells(line: str) -> list[str]:
@@ -286,6 +434,7 @@ def _parse_calibration(path: Path, lines: list[str], i_cal: int, i_end: int) -> 
 def _parse_protocol(path: Path, lines: list[str], i_prot: int, i_end: int) -> list[ProtocolStep]:
     steps: list[ProtocolStep] = []
     t = 0.0
+    prev_duration = 0.0
     for i in range(i_prot + 1, i_end):
         cells = _cells(lines[i])
         if not any(cells):
@@ -297,6 +446,8 @@ def _parse_protocol(path: Path, lines: list[str], i_prot: int, i_end: int) -> li
             wait = float(wait_s)
         except ValueError:
             raise RawDataError(path, where, f"protocol wait time is not a number: {wait_s!r}") from None
+        if not (math.isfinite(wait) and wait >= 0):
+            raise RawDataError(path, where, f"protocol wait time must be a finite number >= 0 s, got {wait_s!r}")
         if action not in PROTOCOL_ACTIONS:
             raise RawDataError(path, where, f"unknown protocol action {action!r}; known: "
                                             f"{', '.join(PROTOCOL_ACTIONS)}")
@@ -316,12 +467,27 @@ def _parse_protocol(path: Path, lines: list[str], i_prot: int, i_end: int) -> li
                 raise RawDataError(path, where, f"{action} needs {len(names)} parameters "
                                                 f"({', '.join(names) or 'none'}), got {len(values)}: {param_text!r}")
             params = dict(zip(names, values))
-        t += wait
-        steps.append(ProtocolStep(i + 1, wait, t, action, port, tuple(values), params))
+        bad = [f"{k}={v!r}" for k, v in params.items() if not math.isfinite(v)]
+        if bad:
+            raise RawDataError(path, where, f"{action}: parameter is not finite: {', '.join(bad)}")
+        duration = 0.0
+        if action == "Sine Wave":
+            if not (params["frequency_hz"] > 0 and params["cycles"] >= 0):
+                raise RawDataError(path, where, f"Sine Wave needs a frequency > 0 Hz and cycles >= 0, got "
+                                                f"{params['frequency_hz']:g} Hz, {params['cycles']:g} cycles")
+            duration = params["cycles"] / params["frequency_hz"]
+        elif action == "Ramp":
+            if not params["duration_s"] >= 0:
+                raise RawDataError(path, where, f"Ramp duration must be >= 0 s, got {params['duration_s']:g}")
+            duration = params["duration_s"]
+        t += prev_duration + wait
+        steps.append(ProtocolStep(i + 1, wait, t, action, port, tuple(values), params, duration))
+        prev_duration = duration
     return steps
 
 
-def _parse_data(path: Path, lines: list[str], i_data: int) -> pd.DataFrame:
+def _parse_data(path: Path, lines: list[str], i_data: int) -> tuple[pd.DataFrame, int]:
+    """The data block and the 1-based file line of its first sample."""
     i = i_data + 1
     while i < len(lines) and not lines[i].strip():
         i += 1
@@ -337,13 +503,21 @@ def _parse_data(path: Path, lines: list[str], i_data: int) -> pd.DataFrame:
     df = _parse_data_fast(lines[first_row:], header)
     if df is None:  # something is wrong: the row-by-row parser finds and names it
         df = _parse_data_checked(path, lines, first_row, header)
+    values = df.to_numpy(dtype=float)
+    bad = ~np.isfinite(values)
+    if bad.any():
+        r, c = (int(x[0]) for x in np.nonzero(bad))
+        col = header[c]
+        raise RawDataError(path, f"line {first_row + r + 1}, channel {col!r}",
+                           f"sample {r} is not a finite number ({float(values[r, c])}); NaN/inf are not recordings "
+                           f"({int(bad[:, c].sum())} such value(s) in this channel)")
     gaps = np.flatnonzero(np.diff(df["Sample"].to_numpy()) != 1)
     if gaps.size:
         b = int(gaps[0]) + 1
         raise RawDataError(path, f"line {first_row + b + 1}", "sample numbers are not consecutive "
                                                               f"({df['Sample'].iloc[b - 1]:g} then {df['Sample'].iloc[b]:g}); "
                                                               "missing rows?")
-    return df
+    return df, first_row + 1
 
 
 def _parse_data_fast(rows: list[str], header: list[str]) -> pd.DataFrame | None:
@@ -449,8 +623,13 @@ def write_ddf(trace: Trace, path: Path | str, *, protocol: Iterable[tuple[float,
               | None = None, stimulation: dict[str, Any] | None = None, comments: str = "",
               scales: dict[str, float] | None = None, offsets: dict[str, float] | None = None,
               units: dict[str, str] | None = None, version: str = "5.3",
-              reference: dict[str, float] | None = None) -> None:
+              reference: dict[str, float] | None = None, lever: dict[str, Any] | None = None,
+              terminal_zero_row: bool = False) -> None:
     """Write a trace as a DMC v5.x ``.ddf`` file (byte-reproducible).
+
+    ``lever`` (``rest_position_mm`` number, ``invert_position``, ``gear_ratio``) writes the trace
+    in a real lever's frame, the inverse of :func:`read_ddf`'s: AI0 = rest + sign * length * GR,
+    AI1 = force / GR. ``terminal_zero_row`` appends the all-zero sample a DMC writes at the end.
 
     ``protocol`` rows are ``(wait_s, action, port, values)``; alternatively ``stimulation`` takes
     trial-sheet settings (:func:`protocol_for_settings`). ``units`` may name non-standard units
@@ -480,8 +659,13 @@ def write_ddf(trace: Trace, path: Path | str, *, protocol: Iterable[tuple[float,
             return refval
         return f
 
-    length = np.asarray(trace.length_mm, float) / unit_factor("AI0", LENGTH_UNITS, ref["length_mm"])
-    force = np.asarray(trace.force_mN, float) / unit_factor("AI1", FORCE_UNITS, ref["force_mN"])
+    lv = lever_frame(**(lever or {"rest_position_mm": 0.0}), where="write_ddf")
+    if isinstance(lv["rest_position_mm"], str):
+        raise ValueError("write_ddf: lever.rest_position_mm must be a number")
+    sign = -1.0 if lv["invert_position"] else 1.0
+    position = lv["rest_position_mm"] + sign * np.asarray(trace.length_mm, float) * lv["gear_ratio"]
+    length = position / unit_factor("AI0", LENGTH_UNITS, ref["length_mm"])
+    force = np.asarray(trace.force_mN, float) / lv["gear_ratio"] / unit_factor("AI1", FORCE_UNITS, ref["force_mN"])
     stim = np.asarray(trace.stim_V, float)
     n = trace.n
     volts = np.zeros((n, len(CHANNELS)))
@@ -507,4 +691,6 @@ def write_ddf(trace: Trace, path: Path | str, *, protocol: Iterable[tuple[float,
     flag = (stim > STIM_THRESHOLD_V).astype(int)
     body = np.column_stack([np.arange(n), volts])
     lines = ["\t".join([str(int(r[0]))] + [f"{v:.6f}" for v in r[1:]] + [str(f)]) for r, f in zip(body, flag)]
+    if terminal_zero_row:
+        lines.append("\t".join([str(n)] + ["0.000000"] * len(CHANNELS) + ["0"]))
     path.write_text("\n".join(out + lines) + "\n", encoding="utf-8", newline="\n")
