@@ -153,9 +153,14 @@ class Animal:
         """Trials of one protocol kind, in session order."""
         return self.trials[self.trials["protocol"] == protocol].sort_values("order")
 
+    @property
+    def lever(self) -> dict[str, Any] | None:
+        """The optional ``lever`` mapping of the metadata (rest position, sign, gear ratio of .ddf traces)."""
+        return self.metadata.get("lever")
+
     def trace(self, trial_id: str) -> Trace:
         row = self.trial(trial_id)
-        return read_trace(self.folder / row["file"])
+        return read_trace(self.folder / row["file"], lever=self.lever)
 
     def pattern(self, name: str) -> np.ndarray:
         return read_pattern(self.folder / "patterns" / f"{name}.csv")
@@ -212,7 +217,25 @@ def read_metadata(path: Path | str) -> dict[str, Any]:
     rl = meta["rest_length_mm"]
     if rl is not None and (not isinstance(rl, (int, float)) or not rl > 0):
         raise RawDataError(path, "key 'rest_length_mm'", f"must be a positive number or null, got {rl!r}")
+    if "lever" in meta:
+        check_lever(meta["lever"], path)
     return meta
+
+
+LEVER_KEYS = ("rest_position_mm", "invert_position", "gear_ratio")
+
+
+def check_lever(lever: Any, path: Path | str) -> dict[str, Any]:
+    """The metadata's ``lever`` mapping checked (keys of ``insectmodel.ddf.read_ddf``)."""
+    from insectmodel.ddf import lever_frame  # local import: ddf depends on this module
+
+    if not isinstance(lever, dict):
+        raise RawDataError(path, "key 'lever'", f"must be a mapping with keys {', '.join(LEVER_KEYS)}")
+    unknown = [k for k in lever if k not in LEVER_KEYS]
+    if unknown:
+        raise RawDataError(path, "key 'lever'", f"unknown key(s) {', '.join(map(str, unknown))}; "
+                                                f"expected {', '.join(LEVER_KEYS)}")
+    return lever_frame(**lever, where=path, place="key 'lever'")
 
 
 def read_trials(path: Path | str) -> pd.DataFrame:
@@ -356,13 +379,17 @@ def read_csv_trace(path: Path | str) -> Trace:
     return Trace(arrays["time_s"], arrays["length_mm"], arrays["force_mN"], arrays["stim_V"], str(path))
 
 
-def read_trace(path: Path | str) -> Trace:
-    """Read a trace file of any supported kind (.csv, .csv.gz, .ddf)."""
+def read_trace(path: Path | str, lever: dict[str, Any] | None = None) -> Trace:
+    """Read a trace file of any supported kind (.csv, .csv.gz, .ddf).
+
+    ``lever`` (the animal metadata's ``lever`` mapping) applies to .ddf files only: CSV traces
+    already hold length relative to rest length.
+    """
     path = Path(path)
     if path.suffix.lower() == ".ddf":
         from insectmodel.ddf import read_ddf  # local import: ddf depends on this module
 
-        return read_ddf(path).trace
+        return read_ddf(path, **(lever or {})).trace
     if path.name.endswith(".csv") or path.name.endswith(".csv.gz"):
         return read_csv_trace(path)
     raise RawDataError(path, None, f"unsupported trace file type; expected one of {', '.join(TRACE_SUFFIXES)}")

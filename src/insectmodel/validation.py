@@ -166,7 +166,7 @@ def validate_animal(folder: Path | str, sample_interval_rtol: float = 0.01) -> V
             result.rejected_trials.append(tid)
             continue
         try:
-            trace = rawdata.read_trace(path)
+            trace = rawdata.read_trace(path, lever=animal.lever)
         except RawDataError as exc:
             result.add_error(exc, "trace_read", tid)
             result.rejected_trials.append(tid)
