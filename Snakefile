@@ -14,6 +14,7 @@ validate(config, "workflow/schemas/config.schema.yaml")
 include: "workflow/rules/common.smk"
 include: "workflow/rules/validate.smk"
 include: "workflow/rules/extraction.smk"
+include: "workflow/rules/kinetics.smk"
 include: "workflow/rules/fits.smk"
 include: "workflow/rules/population.smk"
 include: "workflow/rules/virtual_lab.smk"

@@ -140,3 +140,74 @@ def test_tetanus_ddf_fixture_hand_computed_timing():
     assert r.peak_time_s == pytest.approx(0.021)  # first sample of the plateau
     assert r.rise_s == pytest.approx({0.1: 0.0115, 0.9: 0.018})  # levels 5 and 37 mN
     assert r.relax_s == pytest.approx({0.9: 0.06075, 0.5: 0.0635, 0.1: 0.0675})
+
+
+def test_workloopr_mode_on_the_hand_written_twitch():
+    """workloopR's isometric_timing() definitions, computed by hand on the fixture's forces."""
+    from insectmodel.timing import workloopr_timing
+
+    d = read_ddf(FIX / "twitch.ddf")
+    r = workloopr_timing(d.trace)
+    # force at the stimulus sample (10) is the baseline: 2 mN; peak 22 mN at sample 16; levels 4/20 mN (rise),
+    # 20/12/4 mN (relaxation)
+    assert (r.stim_time_s, r.stim_force_mN, r.baseline_mN) == pytest.approx((0.010, 2.0, 2.0))
+    assert (r.peak_time_s, r.peak_force_mN, r.time_to_peak_s) == pytest.approx((0.016, 22.0, 0.006))
+    # first sample *above* the level: 4 mN at sample 12 is not above 4, so the 10 % point is sample 13
+    assert r.rise_s == pytest.approx({0.1: 0.013, 0.9: 0.016})
+    # last sample above the level: 21 (s17) > 20, 14 (s19) > 12, 4.5 (s23) > 4
+    assert r.relax_s == pytest.approx({0.9: 0.017, 0.5: 0.019, 0.1: 0.023})
+    assert r.half_relaxation_time_s == pytest.approx(0.003)
+    # the interpolated mode differs on the same trace (test_twitch_ddf_fixture_hand_computed_timing)
+    assert trace_timing(d.trace).rise_s[0.1] == pytest.approx(0.012)
+
+
+def test_workloopr_mode_baseline_is_the_stimulus_sample_and_peak_is_global():
+    from insectmodel.timing import workloopr_timing
+
+    tr = analytic_trace()
+    tr.force_mN[tr.time_s < T_STIM] += 1.0  # the mean force before the stimulus is not workloopR's baseline
+    i_stim = int(np.flatnonzero(tr.stim_V > 0.5)[0])
+    tr.force_mN[i_stim] = BASE - 2.0  # a dip at the stimulus sample itself
+    r = workloopr_timing(tr)
+    assert r.stim_force_mN == pytest.approx(BASE - 2.0) and r.baseline_mN == r.stim_force_mN
+    assert r.amplitude_mN == pytest.approx(AMP + 2.0, abs=1e-3)
+    tr.force_mN[5] = 1e3  # an artefact before the stimulus is the "peak" for workloopR
+    assert workloopr_timing(tr).peak_time_s == pytest.approx(tr.time_s[5])
+    with pytest.raises(TimingError, match="strictly between 0 and 1"):
+        workloopr_timing(tr, rise_levels=(10, 90))
+    silent = Trace(tr.time_s, tr.length_mm, tr.force_mN, np.zeros_like(tr.stim_V), "silent")
+    with pytest.raises(TimingError, match="silent: no stimulus"):
+        workloopr_timing(silent)
+
+
+def test_animal_kinetics_table_rows_per_trial_and_method(tmp_path):
+    import pandas as pd
+
+    from insectmodel.rawdata import write_metadata, write_trials
+    from insectmodel.timing import KINETICS_COLUMNS, animal_kinetics, write_kinetics
+
+    folder = tmp_path / "Z"
+    (folder / "traces").mkdir(parents=True)
+    write_metadata({"animal_id": "Z", "species": "Carausius morosus", "leg": "right middle", "date": "2010-01-01",
+                    "experimenter": "test", "rest_length_mm": None, "source": {"kind": "recorded"}},
+                   folder / "metadata.yaml")
+    for name in ("T01", "T02"):
+        (folder / "traces" / f"{name}.ddf").write_bytes((FIX / "twitch.ddf").read_bytes())
+    sheet = [{"trial_id": t, "order": i + 1, "file": f"traces/{t}.ddf", "protocol": "isometric_twitch",
+              "stim_kind": "single_pulse", "stim_onset_s": 0.01, "stim_pulse_width_ms": 0.5}
+             for i, t in enumerate(("T01", "T02"))]
+    write_trials(pd.DataFrame(sheet), folder / "trials.csv")
+    table = animal_kinetics(folder, rejected_trials=["T02"])
+    assert list(table.columns) == list(KINETICS_COLUMNS)
+    assert list(zip(table.trial_id, table.method)) == [("T01", "interpolated"), ("T01", "workloopR"),
+                                                       ("T02", "interpolated"), ("T02", "workloopR")]
+    t01 = table.set_index(["trial_id", "method"])
+    assert t01.loc[("T01", "interpolated"), "rise_10pct_s"] == pytest.approx(0.012)
+    assert t01.loc[("T01", "workloopR"), "rise_10pct_s"] == pytest.approx(0.013)
+    assert t01.loc[("T01", "workloopR"), "relax_50pct_s"] == pytest.approx(0.019)
+    assert (table[table.trial_id == "T02"].note == "trial rejected by validation").all()
+    assert table[table.trial_id == "T02"].peak_force_mN.isna().all()
+    p1, p2 = tmp_path / "a.tsv", tmp_path / "b.tsv"
+    write_kinetics(table, p1)
+    write_kinetics(animal_kinetics(folder, rejected_trials=["T02"]), p2)
+    assert p1.read_bytes() == p2.read_bytes()

@@ -19,6 +19,25 @@ Definitions (all times in s on the trace's time base, forces in mN):
 Errors (:class:`TimingError`, naming the trace): no stimulus, no samples before the stimulus
 for the baseline, or a force that never rises above the baseline by more than
 ``min_rise_mN`` (default: 5 baseline standard deviations, at least 1e-9 mN).
+
+workloopR-compatible mode (:func:`workloopr_timing`, ``isometric_timing()`` of the R package
+workloopR 1.1.4, for labs that compare with it), on samples, without interpolation:
+
+* stimulus sample: the first sample of the stimulation channel's maximum (``which.max(Stim)``);
+  here the first sample above the TTL threshold; its force is the baseline (``force_stim``);
+* peak: the first sample of the largest force of the whole trace (``which.max(Force)``);
+* rising set point at ``p``: the first sample of the trace whose force is *above*
+  ``force_stim + p * (peak - force_stim)``;
+* relaxation set point at ``p``: the *last* sample of the trace whose force is above that level
+  (the sample just before the force falls to it). workloopR reports no relaxation for tetanus
+  trials; this mode computes it for both.
+
+Times are on the trace's time base (sample / rate). workloopR's ``Time`` column starts at one
+sample interval (sample ``i`` at ``(i + 1) / rate``), so its absolute times are this mode's plus
+``1 / rate``; intervals (time to peak, rise and relaxation times) are the same.
+
+:func:`animal_kinetics` makes the per-animal table (both modes, every isometric twitch and train
+at rest length) that the workflow writes as ``results/kinetics/<animal>/kinetics.tsv``.
 """
 
 from __future__ import annotations
@@ -153,3 +172,105 @@ def trace_timing(trace: Trace, *, stim_time_s: float | None = None, threshold_V:
                               f"{threshold_V:g} V)")
         stim_time_s = float(pulses[0])
     return contraction_timing(trace.time_s, trace.force_mN, stim_time_s, name=name, **kwargs)
+
+
+# ----------------------------------------------------------------------------------------------
+# workloopR-compatible mode
+
+
+def workloopr_timing(trace: Trace, *, rise_levels: Sequence[float] = (0.1, 0.9),
+                     relax_levels: Sequence[float] = (0.9, 0.5, 0.1),
+                     threshold_V: float = STIM_THRESHOLD_V) -> ContractionTiming:
+    """Twitch/tetanus timing with workloopR's ``isometric_timing()`` definitions (module docstring)."""
+    name = trace.source or "trace"
+    for lvl in (*rise_levels, *relax_levels):
+        if not 0.0 < lvl < 1.0:
+            raise TimingError(f"{name}: set-point levels must lie strictly between 0 and 1, got {lvl}")
+    t = np.asarray(trace.time_s, float)
+    f = np.asarray(trace.force_mN, float)
+    on = np.flatnonzero(np.asarray(trace.stim_V, float) > threshold_V)
+    if on.size == 0:
+        raise TimingError(f"{name}: no stimulus in the trace (stimulation channel never exceeds {threshold_V:g} V)")
+    i_stim = int(on[0])
+    i_peak = int(np.argmax(f))
+    f_stim, peak = float(f[i_stim]), float(f[i_peak])
+    amp = peak - f_stim
+    if not amp > 0:
+        raise TimingError(f"{name}: the largest force ({peak:.6g} mN) is not above the force at the stimulus "
+                          f"sample ({f_stim:.6g} mN)")
+
+    def level_time(lvl: float, last: bool) -> float:
+        above = np.flatnonzero(f > f_stim + lvl * amp)
+        return float(t[above[-1] if last else above[0]])
+
+    rise = {lvl: level_time(lvl, last=False) for lvl in rise_levels}
+    relax = {lvl: level_time(lvl, last=True) for lvl in relax_levels}
+    rise_time = rise[max(rise_levels)] - rise[min(rise_levels)] if len(rise_levels) >= 2 else math.nan
+    half = relax.get(0.5, math.nan)
+    return ContractionTiming(
+        stim_time_s=float(t[i_stim]), stim_force_mN=f_stim, baseline_mN=f_stim, peak_time_s=float(t[i_peak]),
+        peak_force_mN=peak, amplitude_mN=amp, time_to_peak_s=float(t[i_peak] - t[i_stim]), rise_s=rise,
+        relax_s=relax, rise_time_s=rise_time,
+        half_relaxation_time_s=half - float(t[i_peak]) if math.isfinite(half) else math.nan)
+
+
+# ----------------------------------------------------------------------------------------------
+# per-animal table
+
+KINETICS_PROTOCOLS = ("isometric_twitch", "isometric_train")
+KINETICS_METHODS = ("interpolated", "workloopR")
+KINETICS_COLUMNS = (
+    "animal", "trial_id", "order", "protocol", "stim_frequency_hz", "method", "stim_time_s", "stim_force_mN",
+    "baseline_mN", "peak_time_s", "peak_force_mN", "amplitude_mN", "time_to_peak_s", "rise_10pct_s",
+    "rise_90pct_s", "rise_time_s", "relax_90pct_s", "relax_50pct_s", "relax_10pct_s", "half_relaxation_time_s",
+    "note",
+)
+
+
+def animal_kinetics(folder, rejected_trials: Sequence[str] = ()) -> "pd.DataFrame":
+    """Twitch and tetanus kinetics of one animal folder: one row per isometric twitch/train trial and method.
+
+    ``interpolated``: :func:`trace_timing` with the trial sheet's stimulus onset (baseline = mean
+    force before it, set points interpolated); ``workloopR``: :func:`workloopr_timing`. Trials
+    rejected by validation, or whose timing cannot be measured, keep a row with the reason in
+    ``note``.
+    """
+    import pandas as pd
+
+    from insectmodel.rawdata import RawDataError, read_animal
+
+    animal = read_animal(folder)
+    rows = []
+    trials = animal.trials[animal.trials["protocol"].isin(KINETICS_PROTOCOLS)].sort_values("order")
+    for _, row in trials.iterrows():
+        base = {"animal": animal.animal_id, "trial_id": row["trial_id"], "order": int(row["order"]),
+                "protocol": row["protocol"], "stim_frequency_hz": row["stim_frequency_hz"]}
+        if row["trial_id"] in set(rejected_trials):
+            for m in KINETICS_METHODS:
+                rows.append({**base, "method": m, "note": "trial rejected by validation"})
+            continue
+        try:
+            tr = animal.trace(row["trial_id"])
+        except RawDataError as exc:
+            for m in KINETICS_METHODS:
+                rows.append({**base, "method": m, "note": f"trace not read: {exc}"})
+            continue
+        for m in KINETICS_METHODS:
+            try:
+                if m == "interpolated":
+                    r = trace_timing(tr, stim_time_s=float(row["stim_onset_s"]))
+                else:
+                    r = workloopr_timing(tr)
+            except TimingError as exc:
+                rows.append({**base, "method": m, "note": str(exc)})
+                continue
+            rows.append({**base, "method": m, **r.as_row(), "note": ""})
+    df = pd.DataFrame(rows, columns=list(KINETICS_COLUMNS))
+    return df.sort_values(["order", "method"], kind="mergesort").reset_index(drop=True)
+
+
+def write_kinetics(table: "pd.DataFrame", path) -> None:
+    from pathlib import Path
+
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    table.to_csv(path, sep="\t", index=False, float_format="%.6g", lineterminator="\n")

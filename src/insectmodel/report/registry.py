@@ -232,6 +232,8 @@ ANIMAL_SECTIONS: tuple[AnimalSection, ...] = (
                   ("extraction/{animal}/points.tsv",)),
     AnimalSection("fits", "Fits with R² and confidence intervals", "fits", ("fits/{animal}",),
                   ("fits/{animal}/parameters.tsv", "fits/{animal}/quality.tsv")),
+    AnimalSection("kinetics", "Twitch and tetanus kinetics (interpolated and workloopR-compatible)", "fits",
+                  ("kinetics/{animal}",), ("kinetics/{animal}/kinetics.tsv",)),
     AnimalSection("simulation", "Simulation traces against the recording", "simulation", ("simulation/{animal}",),
                   ("simulation/{animal}/nrmsd.tsv", "simulation/{animal}/traces.png"), eligible="simulation_animals"),
 )

@@ -1,0 +1,22 @@
+# Stage: twitch and tetanus kinetics per animal (issue 12; insectmodel.timing): time to peak, rise and
+# relaxation set points of every isometric twitch and train at rest length, interpolated and
+# workloopR-compatible. Shown on the animal's report page (registry ANIMAL_SECTIONS "kinetics").
+
+
+rule kinetics_animal:
+    input:
+        raw=animal_raw_files,
+        status=RESULTS / "validation" / "{animal}.status.json",
+    output:
+        table=RESULTS / "kinetics" / "{animal}" / "kinetics.tsv",
+    log:
+        "logs/kinetics/{animal}.log",
+    params:
+        folder=lambda wc: str(RAW / wc.animal),
+    conda:
+        ENV
+    script:
+        "../scripts/kinetics_animal.py"
+
+
+ALL_TARGETS.append(per_valid_animal(str(RESULTS / "kinetics" / "{animal}" / "kinetics.tsv")))
