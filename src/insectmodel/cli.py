@@ -18,6 +18,7 @@ COMMAND_MODULES = [
     "insectmodel.stepping.cli",
     "insectmodel.report.cli",
     "insectmodel.virtual_lab.cli",
+    "insectmodel.ddf_import",
 ]
 
 

@@ -686,11 +686,13 @@ def write_ddf(trace: Trace, path: Path | str, *, protocol: Iterable[tuple[float,
            "\t".join(["TADs"] + ["0.000000"] * len(CHANNELS)),
            "Test Comments:", comments, "", "Protocol Array:", ""]
     for wait, action, port, values in protocol:
-        out.append(f"{wait:.6f}\t{action}\t{port}\t{','.join(f'{v:g}' for v in values)}\t")
+        out.append(f"{wait:.6f}\t{action}\t{port}\t{','.join(f'{v:.10g}' for v in values)}\t")
     out += ["", "", "Test Data in Volts:", "", "\t".join(("Sample",) + CHANNELS + ("Stim",))]
     flag = (stim > STIM_THRESHOLD_V).astype(int)
-    body = np.column_stack([np.arange(n), volts])
-    lines = ["\t".join([str(int(r[0]))] + [f"{v:.6f}" for v in r[1:]] + [str(f)]) for r, f in zip(body, flag)]
+    body = np.column_stack([np.arange(n), volts, flag])
+    buf = io.StringIO()
+    buf.write("\n".join(out) + "\n")
+    np.savetxt(buf, body, fmt="\t".join(["%d"] + ["%.6f"] * len(CHANNELS) + ["%d"]), delimiter="\t", newline="\n")
     if terminal_zero_row:
-        lines.append("\t".join([str(n)] + ["0.000000"] * len(CHANNELS) + ["0"]))
-    path.write_text("\n".join(out + lines) + "\n", encoding="utf-8", newline="\n")
+        buf.write("\t".join([str(n)] + ["0.000000"] * len(CHANNELS) + ["0"]) + "\n")
+    path.write_text(buf.getvalue(), encoding="utf-8", newline="\n")

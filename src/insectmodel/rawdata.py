@@ -64,6 +64,7 @@ PROTOCOLS = (
 STIM_KINDS = ("none", "single_pulse", "train", "pattern")
 METADATA_REQUIRED = ("animal_id", "species", "leg", "date", "experimenter", "rest_length_mm", "source")
 STIM_THRESHOLD_V = 0.5  # stimulation channel above this = pulse on
+TEMPLATE_MARK = "FILL IN"  # a value starting with this is an unfilled template field (insectmodel import-ddf)
 TRACE_SUFFIXES = (".csv", ".csv.gz", ".ddf")
 
 
@@ -207,6 +208,10 @@ def read_metadata(path: Path | str) -> dict[str, Any]:
     missing = [k for k in METADATA_REQUIRED if k not in meta]
     if missing:
         raise RawDataError(path, None, f"missing required key(s): {', '.join(missing)}")
+    for key, value in list(meta.items()) + [(f"lever.{k}", v) for k, v in (meta.get("lever") or {}).items()
+                                            if isinstance(meta.get("lever"), dict)]:
+        if isinstance(value, str) and value.startswith(TEMPLATE_MARK):
+            raise RawDataError(path, f"key {key!r}", f"template field not filled in ({value})")
     src = meta["source"]
     if not isinstance(src, dict) or src.get("kind") not in ("recorded", "synthetic"):
         raise RawDataError(path, "key 'source'", "must be a mapping with kind 'recorded' or 'synthetic'")
@@ -257,6 +262,12 @@ def read_trials(path: Path | str) -> pd.DataFrame:
     if df.empty:
         raise RawDataError(path, None, "trial sheet has a header but no trials")
     out = df[list(TRIAL_COLUMNS)].copy()
+    for col in TRIAL_COLUMNS:
+        marked = [i for i, v in enumerate(out[col]) if v.strip().startswith(TEMPLATE_MARK)]
+        if marked:
+            i = marked[0]
+            raise RawDataError(path, f"line {i + 2}, column {col!r}",
+                               f"template field not filled in ({out[col].iloc[i].strip()})")
     for col in NUMERIC_TRIAL_COLUMNS:
         values = []
         for i, v in enumerate(out[col]):

@@ -343,12 +343,17 @@ def _as_animal(params, seed: int, settings, animal_id: str | None) -> VirtualAni
 def generate_animal(params, seed: int, out_dir: str | Path, noise: bool = True,
                     settings: Mapping[str, Any] | None = None, animal_id: str | None = None,
                     physiological: bool | None = None, protocols: Iterable[str] | None = None,
-                    substeps: Mapping[str, int] | None = None) -> VirtualAnimal:
+                    substeps: Mapping[str, int] | None = None, ddf_dir: str | Path | None = None,
+                    lever: Mapping[str, Any] | None = None) -> VirtualAnimal:
     """Simulate one animal's session and write ``out_dir`` (its folder name should be the animal id).
 
     ``params``: a :class:`VirtualAnimal`, :class:`HillParameters` (+ draws from ``seed``), a mapping
     (``hill:`` and optional ``virtual_muscle:``) or a Table 4.1 animal id.  Returns the animal's
     input values (write them with :func:`ground_truth`).
+
+    ``ddf_dir``: also write the same recordings as Aurora DMC files there, one per trial, with no
+    trial sheet (:mod:`insectmodel.virtual_lab.dmc`), in the lever frame ``lever``
+    (``rest_position_mm``, ``invert_position``, ``gear_ratio``; default a zeroed, upright 1:1 lever).
     """
     settings = settings or load_settings()
     out_dir = Path(out_dir)
@@ -357,6 +362,11 @@ def generate_animal(params, seed: int, out_dir: str | Path, noise: bool = True,
         raise ValueError(f"generate_animal: the folder name {out_dir.name!r} must equal the animal id {va.animal_id!r}")
     plans, sims = simulate_session(va, seed, noise, settings, physiological, protocols, substeps)
     write_animal_folder(va, seed, out_dir, plans, sims, settings, noise)
+    if ddf_dir is not None:
+        from .dmc import write_session_ddf
+
+        write_session_ddf([p for p in plans if p.trial_id in sims], out_dir, ddf_dir,
+                          lever or {"rest_position_mm": 0.0})
     return va
 
 
