@@ -175,3 +175,24 @@ def test_inference_refuses_what_it_cannot_decide(tmp_path):
               comments="protocol: passive_stretch")
     cols, _, todo = infer_trial(read_ddf(p, rest_position_mm=0), "named")
     assert cols["protocol"] == "passive_stretch" and todo == []
+
+
+def test_generate_animal_writes_the_same_recordings_as_dmc_files(tmp_path):
+    from insectmodel.virtual_lab.generate import generate_animal, make_animal
+    from insectmodel.virtual_lab.settings import load_settings
+
+    settings = load_settings()
+    va = make_animal("H", 108, settings)
+    lever = {"rest_position_mm": -1.25, "invert_position": False, "gear_ratio": 2.0}
+    generate_animal(va, 108, tmp_path / "H", settings=settings, protocols=["isometric_twitch"],
+                    ddf_dir=tmp_path / "dmc", lever=lever)
+    assert sorted(p.name for p in (tmp_path / "dmc").iterdir()) == ["T02.ddf"]
+    csv = rawdata.read_trace(tmp_path / "H" / "traces" / "T02.csv.gz")
+    d = read_ddf(tmp_path / "dmc" / "T02.ddf", **lever)
+    np.testing.assert_allclose(d.trace.length_mm, csv.length_mm, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(d.trace.force_mN, csv.force_mN, rtol=0, atol=1e-12)
+    assert d.stimulation_settings()["stim_onset_s"] == rawdata.read_trials(tmp_path / "H" / "trials.csv").stim_onset_s[0]
+    # the CLI writes an existing folder's recordings (here: the twitch-only folder just made)
+    assert cli_main(["virtual-lab", "--export-ddf", str(tmp_path / "H"), "--ddf-dir", str(tmp_path / "cli"),
+                     "--ddf-rest-position-mm", "-1.25", "--ddf-gear-ratio", "2"]) == 0
+    assert (tmp_path / "cli" / "T02.ddf").read_bytes() == (tmp_path / "dmc" / "T02.ddf").read_bytes()

@@ -61,6 +61,18 @@ def regenerate(config_path: str = "config/config.yaml", raw_dir: str | None = No
 
 def _cmd(args: argparse.Namespace) -> int:
     try:
+        lever = {"rest_position_mm": args.ddf_rest_position_mm, "invert_position": args.ddf_invert_position,
+                 "gear_ratio": args.ddf_gear_ratio}
+        if args.export_ddf:
+            from .dmc import plans_of_folder, write_session_ddf
+
+            if not args.ddf_dir:
+                print("virtual-lab: --export-ddf needs --ddf-dir", file=sys.stderr)
+                return 2
+            files = write_session_ddf(plans_of_folder(args.export_ddf, load_settings(args.settings)), args.export_ddf,
+                                      args.ddf_dir, lever)
+            print(f"wrote {len(files)} DMC files of {args.export_ddf} to {args.ddf_dir}")
+            return 0
         if args.regenerate:
             regenerate(args.config, args.raw_dir, args.ground_truth_dir or PACKAGE_GROUND_TRUTH,
                        args.animals, noise=not args.no_noise)
@@ -77,7 +89,8 @@ def _cmd(args: argparse.Namespace) -> int:
             va = make_animal(args.table_4_1, args.seed, settings)
             if out.name != args.table_4_1:
                 va = make_animal(out.name, args.seed, settings, hill=va.hill)
-        generate_animal(va, args.seed, out, noise=not args.no_noise, settings=settings, protocols=args.protocols)
+        generate_animal(va, args.seed, out, noise=not args.no_noise, settings=settings, protocols=args.protocols,
+                        ddf_dir=args.ddf_dir, lever=lever)
         gt = Path(args.ground_truth_dir or Path("results") / "virtual_lab" / "ground_truth") / f"{out.name}.yaml"
         write_ground_truth(va, args.seed, settings, gt)
         print(f"wrote {out} (ground truth: {gt})")
@@ -106,3 +119,12 @@ def add_subcommands(sub) -> None:
     p.add_argument("--protocols", nargs="*", default=None,
                    help="only these protocols (e.g. isometric_twitch quick_release); default: the whole session")
     p.set_defaults(func=_cmd)
+    p.add_argument("--ddf-dir", default=None,
+                   help="also write the recordings as Aurora DMC .ddf files here (one per trial, no trial sheet; "
+                        "import them with insectmodel import-ddf)")
+    p.add_argument("--export-ddf", metavar="FOLDER", default=None,
+                   help="write an existing virtual-lab animal folder's recordings as DMC files to --ddf-dir")
+    p.add_argument("--ddf-rest-position-mm", type=float, default=0.0,
+                   help="DMC files: AI0 lever position at rest length (default 0)")
+    p.add_argument("--ddf-invert-position", action="store_true", help="DMC files: inverted lever position")
+    p.add_argument("--ddf-gear-ratio", type=float, default=1.0, help="DMC files: lever gear ratio")
