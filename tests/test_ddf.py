@@ -378,3 +378,26 @@ def test_non_finite_and_implausible_values_are_errors_at_read_time(tmp_path, edi
         read_ddf(p)
     assert ei.value.where == where
     assert problem in ei.value.problem
+
+
+def test_lever_metadata_is_checked_and_applied_to_ddf_traces(tmp_path):
+    folder = tmp_path / "Z"
+    (folder / "traces").mkdir(parents=True)
+    p, tr = _absolute_twitch(tmp_path, rest=4.0, invert=True)
+    (folder / "traces" / "T01.ddf").write_bytes(p.read_bytes())
+    meta = {"animal_id": "Z", "species": "Carausius morosus", "leg": "right middle", "date": "2010-01-01",
+            "experimenter": "test", "rest_length_mm": None, "source": {"kind": "recorded"},
+            "lever": {"rest_position_mm": 4.0, "invert_position": True}}
+    write_metadata(meta, folder / "metadata.yaml")
+    settings = read_ddf(p).stimulation_settings()
+    write_trials(pd.DataFrame([{"trial_id": "T01", "order": 1, "file": "traces/T01.ddf",
+                                "protocol": "isometric_twitch", **settings}]), folder / "trials.csv")
+    np.testing.assert_allclose(read_animal(folder).trace("T01").length_mm, tr.length_mm, atol=1e-9)
+    for lever, match in [("upright", "key 'lever': must be a mapping"),
+                         ({"rest": 1.0}, "key 'lever': unknown key\\(s\\) rest"),
+                         ({"gear_ratio": -2}, "key 'lever': gear_ratio must be a positive number"),
+                         ({"rest_position_mm": "FILL IN: the AI0 position"},
+                          "key 'lever.rest_position_mm': template field not filled in")]:
+        write_metadata({**meta, "lever": lever}, folder / "metadata.yaml")
+        with pytest.raises(RawDataError, match=match):
+            read_animal(folder)

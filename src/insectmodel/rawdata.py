@@ -208,8 +208,9 @@ def read_metadata(path: Path | str) -> dict[str, Any]:
     missing = [k for k in METADATA_REQUIRED if k not in meta]
     if missing:
         raise RawDataError(path, None, f"missing required key(s): {', '.join(missing)}")
-    for key, value in list(meta.items()) + [(f"lever.{k}", v) for k, v in (meta.get("lever") or {}).items()
-                                            if isinstance(meta.get("lever"), dict)]:
+    lever = meta.get("lever")
+    nested = [(f"lever.{k}", v) for k, v in lever.items()] if isinstance(lever, dict) else []
+    for key, value in list(meta.items()) + nested:
         if isinstance(value, str) and value.startswith(TEMPLATE_MARK):
             raise RawDataError(path, f"key {key!r}", f"template field not filled in ({value})")
     src = meta["source"]
