@@ -19,13 +19,14 @@ def main(rate_hz: float = 1e4, seconds: float = 60.0) -> None:
     tr = Trace(t, 0.01 * np.sin(t), 50 + 10 * np.sin(3 * t), np.where(np.arange(n) % 1000 == 0, 5.0, 0.0))
     with tempfile.TemporaryDirectory() as d:
         p = Path(d) / "long.ddf"
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         write_ddf(tr, p)
-        t1 = time.perf_counter()
-        back = read_ddf(p)
-        t2 = time.perf_counter()
+        t1, c1 = time.perf_counter(), time.process_time()
+        back = read_ddf(p, rest_position_mm=0)
+        t2, c2 = time.perf_counter(), time.process_time()
     err = float(np.abs(back.trace.force_mN - tr.force_mN).max())
-    print(f"{n} samples: write {t1 - t0:.2f} s, read {t2 - t1:.2f} s, max force round-trip error {err:.2e} mN")
+    print(f"{n} samples: write {t1 - t0:.2f} s ({c1 - c0:.2f} s CPU), read {t2 - t1:.2f} s ({c2 - c1:.2f} s CPU), "
+          f"max force round-trip error {err:.2e} mN")
 
 
 if __name__ == "__main__":
