@@ -31,7 +31,11 @@ def test_table_2_1_read_back_from_compiled_model(model):
         assert row["mass_mg"] == pytest.approx(mass, rel=1e-9)
     # the masses are the whole model's mass: trunk + 6 legs (Table 2.1 sum)
     legs = sum(sum(ref["legs"][lt][s][1] for s in body.SEGMENTS) for lt in body.LEG_TYPES)
-    assert model.body_mass.sum() / body.KG_PER_MG == pytest.approx(ref["trunk"][1] + 2 * legs, rel=1e-9)
+    plate = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "tread_plate")
+    plate_mass = model.body_mass[plate] if plate >= 0 else 0.0
+    assert plate_mass == pytest.approx(body.model_params()["ground"]["mass_kg"], rel=1e-12)
+    insect = model.body_mass.sum() - plate_mass
+    assert insect / body.KG_PER_MG == pytest.approx(ref["trunk"][1] + 2 * legs, rel=1e-9)
 
 
 def _tarsus_in_leg_frame(model, data, leg):

@@ -11,7 +11,9 @@ import pandas as pd
 import pytest
 import yaml
 
-from insectmodel.stepping import analysis, pipeline, simulate
+import mujoco
+
+from insectmodel.stepping import analysis, body, pipeline, simulate
 from insectmodel.stepping.controller import normal_sequence
 
 REPO = Path(__file__).resolve().parents[1]
@@ -182,3 +184,32 @@ def test_front_leg_needs_the_sensed_velocity_lowpass():
                               timestep_s=SECTION["timestep_s"] / 2)
     s = analysis.summary(simulate.run(cfg).transitions, "front_forward", 3.0, start_s=START_S)
     assert s["cycles"] >= 4 and s["conformity"] == 0.0
+
+
+def test_middle_legs_step_on_the_loaded_tread_plate_without_a_sensor_filter(short_runs):
+    """Issue 14: the middle legs' stance moves a passive tread-plate (inertia + friction), the FT velocity
+    is the joint's own (no fCO low-pass), and the forward middle leg's RDE ends at PEP (Table 2.8)."""
+    for c in ("middle_sideways", "middle_forward"):
+        p = body.model_params(SECTION.get("model") or {}, c)
+        assert p["ground"]["model"] == "tread_plate" and p["fco_velocity_tau_s"] == 0
+        assert p["ground_contact_signal"] == "collision"
+        tr = short_runs[c].transitions
+        s = analysis.summary(tr, c, SHORT_S, start_s=START_S)
+        assert s["strict_conformity"] == 1.0
+    tr = short_runs["middle_forward"].transitions
+    late = tr[tr.time_s >= START_S]
+    ends = late[(late.from_state == "RDE") & (late.to_state == "RLE")]
+    assert len(ends) >= 5 and set(ends.signal) == {"pep"}
+    # the plate is moved by the stance: it travels towards the body (leg frame -x = world +y for R2)
+    cfg = pipeline.run_config(SECTION, "middle_sideways", duration_s=2.0)
+    st = simulate.setup(cfg)
+    simulate.run(cfg, s=st)
+    jy = mujoco.mj_name2id(st.model, mujoco.mjtObj.mjOBJ_JOINT, "tread_y")
+    assert st.data.qpos[st.model.jnt_qposadr[jy]] > 2.0  # mm over two steps
+
+
+def test_bad_ground_model_is_rejected():
+    with pytest.raises(ValueError, match="ground.model"):
+        body.build_mjcf(params=body.model_params({"ground": {"model": "ice"}}))
+    with pytest.raises(ValueError, match="ground.mass_kg"):
+        body.build_mjcf(params=body.model_params({"ground": {"mass_kg": 0.0}}))

@@ -68,10 +68,19 @@ hold_activation: 15.0
 
 contact:
   friction: 1.0           # supporting legs; the stepping leg is frictionless (condim 1)
-  solref: [0.02, 1.0]
+  # contact time constant 5 ms (>= 10 dt): with 20 ms the supporting legs sank ~0.7 mm under the stance
+  # leg's push and the trunk's roll kept the lifted tarsus on the ground for ~60 ms after levator onset
+  solref: [0.005, 1.0]
   solimp: [0.9, 0.95, 0.1]
 # ground contact signal GC = normal force on the tarsus above this (GC also stands for strain, Table 2.3)
 ground_contact_force_mN: 0.8
+# How GC is sensed: "collision" = the stepping tarsus collides with the ground (section 2.4: "Whether
+# the leg has ground contact or not can be decided by performing a collision detection inside the
+# mechanical simulation"); "force" = its normal force exceeds ground_contact_force_mN.  The force
+# threshold changes with the muscle activations within one control update (the constraint force of a
+# planted leg follows the muscles at once), so a level-triggered controller chatters at touch-down
+# and lift-off; the collision (penetration, a mechanical state) does not jump.
+ground_contact_signal: collision
 touch_site_radius: 0.45   # mm, sphere around the tarsus in which contact counts as ground contact
 
 # Active-reaction velocity criterion (Table 2.3: AR needs "angular velocity of FT is small"); the
@@ -89,4 +98,33 @@ settle_s: 0.5             # all legs held before the controller starts
 # constant: the front leg conforms only for about 50-55 ms at v_AR 300 deg/s (45 and 60 ms fail;
 # docs/stepping.md, Gaps);
 # middle legs are unaffected, the hind leg has no velocity signal.
-fco_velocity_tau_s: 0.05
+fco_velocity_tau_s: 0.0
+
+# Ground under the stepping leg (docs/stepping.md, "Ground").  "slippery": the frictionless plane of
+# section 2.2.2 (the tarsus slides, the stance flexion is unloaded).  "tread_plate": a passive plate on
+# two horizontal slide joints that the tarsus grips (Coulomb friction), with the inertia (mass) and
+# bearing friction (viscous damping) of a light tread-band / treadwheel (section 2.2.2 compares the
+# setting with tread-band experiments; Graham and Cruse 1981, Gruhn et al. 2006), so that the stance
+# flexion and retraction move a load.  The thesis prints no tread-band parameters.
+ground:
+  model: tread_plate
+  mass_kg: 0.002            # 2 g
+  damping_mN_s_mm: 0.02     # bearing friction; time constant mass/damping = 0.1 s
+  friction: 1.0             # tarsus-plate Coulomb friction
+  half_size_mm: 5000.0      # the plate is wide enough for the whole run's belt travel
+  thickness_mm: 1.0
+
+# Per-condition overrides (applied after the keys above, before config's `model:`).  The front and hind
+# legs do not step on the tread-plate with the Table 2.5 activations and any muscle scaling found so
+# far (docs/stepping.md, Gaps): they keep the issue-6 working point (frictionless ground, force GC,
+# 20 ms contacts, the 50 ms fCO low-pass), which issue 14 asks to replace.  Not done.
+condition_overrides:
+  front_forward:
+    ground: {model: slippery}
+    ground_contact_signal: force
+    contact: {solref: [0.02, 1.0]}
+    fco_velocity_tau_s: 0.05
+  hind_forward:
+    ground: {model: slippery}
+    ground_contact_signal: force
+    contact: {solref: [0.02, 1.0]}

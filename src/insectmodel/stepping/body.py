@@ -54,18 +54,28 @@ def _default_model_params() -> dict[str, Any]:
 def _merge(base: dict, over: dict, where: str = "model") -> dict:
     out = copy.deepcopy(base)
     for k, v in (over or {}).items():
-        if k not in out:
+        if k not in out and not where.startswith("model.leg_overrides"):  # per-leg keys: checked in leg_params
             raise KeyError(f"stepping {where}: unknown key {k!r}; known keys: {sorted(out)}")
-        if isinstance(out[k], dict) and isinstance(v, dict) and out[k]:
+        if k in out and isinstance(out[k], dict) and isinstance(v, dict) and out[k]:
             out[k] = _merge(out[k], v, f"{where}.{k}")
         else:
             out[k] = copy.deepcopy(v)
     return out
 
 
-def model_params(overrides: dict | None = None) -> dict[str, Any]:
-    """The modelling choices (data/stepping_model.yaml) with optional overrides (config)."""
-    return _merge(_default_model_params(), overrides or {})
+def model_params(overrides: dict | None = None, condition: str | None = None) -> dict[str, Any]:
+    """The modelling choices (data/stepping_model.yaml) with optional overrides (config).
+
+    With `condition`, the yaml's ``condition_overrides[condition]`` are merged in first (after the
+    config's own ``condition_overrides``, if it sets any), then the other config overrides.
+    """
+    overrides = dict(overrides or {})
+    base = _default_model_params()
+    if condition is not None:
+        cond_over = _merge(base.get("condition_overrides") or {}, overrides.pop("condition_overrides", None) or {},
+                           "model.condition_overrides") if "condition_overrides" in base else {}
+        base = _merge(base, cond_over.get(condition) or {}, f"model.condition_overrides.{condition}")
+    return _merge(base, overrides)
 
 
 PER_LEG_KEYS = ("muscle", "fmax_scale", "passive", "armature_kg_mm2")
@@ -77,7 +87,23 @@ def leg_params(params: dict, leg_type: str) -> dict:
     bad = sorted(set(over) - set(PER_LEG_KEYS))
     if bad:
         raise KeyError(f"stepping model leg_overrides.{leg_type}: keys {bad} cannot be set per leg; allowed: {PER_LEG_KEYS}")
-    return _merge(params, over, f"model.leg_overrides.{leg_type}")
+    return _merge(params, over, f"leg_overrides[{leg_type}]")
+
+
+GROUND_MODELS = ("slippery", "tread_plate")
+
+
+def ground_params(params: dict) -> dict:
+    """The ``ground`` section of the model parameters, checked (docs/stepping.md, "Ground")."""
+    g = params.get("ground") or {"model": "slippery"}
+    if g.get("model") not in GROUND_MODELS:
+        raise ValueError(f"stepping model ground.model must be one of {GROUND_MODELS}, got {g.get('model')!r}")
+    if g["model"] == "tread_plate":
+        for key in ("mass_kg", "damping_mN_s_mm", "friction", "half_size_mm", "thickness_mm"):
+            v = g.get(key)
+            if not (isinstance(v, (int, float)) and v >= 0 and (key != "mass_kg" or v > 0)):
+                raise ValueError(f"stepping model ground.{key} must be a number >= 0 (mass > 0), got {v!r}")
+    return g
 
 
 def table_2_1() -> dict[str, dict[str, tuple[float, float]]]:
@@ -159,6 +185,26 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
         contype="1", conaffinity="1", condim="1", friction=_fmt(p["contact"]["friction"], 0.005, 0.0001),
         solref=solref, solimp=solimp,
     )
+    ground = ground_params(p)
+    plate = ground["model"] == "tread_plate"
+    step_type = LEG_TYPES[int(spec.stepping_leg[1]) - 1]
+    if plate:
+        # Passive tread-plate under the stepping leg (section 2.2.2: "comparable to ... experiments
+        # performed with a tread-band"): a horizontal plate on two slide joints (body x, y) with the
+        # belt's inertia (mass) and bearing friction (viscous damping).  The stepping tarsus grips it
+        # (Coulomb friction, condim 3) and collides with nothing else (collision bit 2); the floor
+        # and the supporting legs use bit 1.  The plate's top is the floor level z = 0.
+        half = float(ground["half_size_mm"])
+        thick = float(ground["thickness_mm"])
+        pb = ET.SubElement(world, "body", name="tread_plate", pos=_fmt(p["leg_insertion_x"][step_type], 0, -thick))
+        for ax, axis in (("x", "1 0 0"), ("y", "0 1 0")):
+            ET.SubElement(pb, "joint", name=f"tread_{ax}", type="slide", axis=axis,
+                          damping=_fmt(ground["damping_mN_s_mm"]), armature="0")
+        ET.SubElement(
+            pb, "geom", name="tread_plate", type="box", size=_fmt(half, half, thick),
+            mass=_fmt(ground["mass_kg"]), contype="2", conaffinity="2", condim="3",
+            friction=_fmt(ground["friction"], 0.005, 0.0001), solref=solref, solimp=solimp, rgba=".6 .6 .75 1",
+        )
     z0 = rest_height(p)
     trunk = ET.SubElement(world, "body", name="trunk", pos=_fmt(0, 0, z0))
     ET.SubElement(trunk, "freejoint", name="root")
@@ -216,9 +262,13 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
                 if stepping:
                     gattr["rgba"] = ".75 .25 .15 1"
                 if seg == "tibia":
-                    gattr.update(contype="1", conaffinity="1", condim="1" if stepping else "3",
-                                 friction=_fmt(0.0 if stepping else p["contact"]["friction"], 0.005, 0.0001),
-                                 solref=solref, solimp=solimp)
+                    if stepping and plate:  # grips the tread-plate, touches nothing else
+                        gattr.update(contype="2", conaffinity="2", condim="3",
+                                     friction=_fmt(ground["friction"], 0.005, 0.0001), solref=solref, solimp=solimp)
+                    else:
+                        gattr.update(contype="1", conaffinity="1", condim="1" if stepping else "3",
+                                     friction=_fmt(0.0 if stepping else p["contact"]["friction"], 0.005, 0.0001),
+                                     solref=solref, solimp=solimp)
                     ET.SubElement(body, "site", name=f"{name}_tarsus", pos=_fmt(length, 0, 0),
                                   size=_fmt(p["touch_site_radius"]), rgba="0 0 1 0.3")
                 ET.SubElement(body, "geom", **gattr)
@@ -240,8 +290,12 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
     ET.SubElement(sens, "framepos", name="tarsus", objtype="site", objname=f"{leg}_tarsus",
                   reftype="site", refname=f"{leg}_tc")
     ET.SubElement(sens, "framepos", name="trunk_pos", objtype="site", objname="trunk_site")
+    # collision detection of the stepping tarsus (section 2.4: "Whether the leg has ground contact or
+    # not can be decided by performing a collision detection"): number of contacts, deepest distance
+    ET.SubElement(sens, "contact", name="collision", geom1=f"{leg}_tibia", data="found dist", reduce="mindist")
 
-    key_q = [0.0, 0.0, z0, 1.0, 0.0, 0.0, 0.0]
+    key_q = [0.0, 0.0] if plate else []  # tread-plate slides first (world body defined before the trunk)
+    key_q += [0.0, 0.0, z0, 1.0, 0.0, 0.0, 0.0]
     for side in SIDES:
         for lt in LEG_TYPES:
             key_q += [math.radians(x) for x in p["rest_posture"][lt]]

@@ -80,7 +80,7 @@ def stepping_leg(condition: str) -> str:
 
 
 def setup(cfg: RunConfig) -> Setup:
-    params = body.model_params(cfg.model_overrides)
+    params = body.model_params(cfg.model_overrides, cfg.condition)
     leg = stepping_leg(cfg.condition)
     model = body.build_model(body.BodySpec(stepping_leg=leg), params, cfg.timestep_s)
     data = mujoco.MjData(model)
@@ -164,6 +164,10 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
     trans = []
     sens = d.sensordata
     gc_thr = s.params["ground_contact_force_mN"]
+    gc_mode = s.params.get("ground_contact_signal", "force")
+    if gc_mode not in ("force", "collision"):
+        raise ValueError(f"stepping model ground_contact_signal must be 'force' or 'collision', got {gc_mode!r}")
+    gc_collision = gc_mode == "collision"
     ctrl = d.ctrl
     sl = s.ctrl_slice
     lo = sl.start
@@ -189,7 +193,9 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
             gv = sv[5] * DEG
             gvf = gv if gvf is None else gvf + kf * (gv - gvf)
             gv = gvf
-            contact = sv[6] > gc_thr
+            # GC: the tarsus collides with the ground (contacts found, sensor 13) or its normal force
+            # exceeds the threshold (sensor 6)
+            contact = sv[13] > 0.0 if gc_collision else sv[6] > gc_thr
             if noisy_a:
                 if u % chunk == 0:
                     na = 1.0 + cfg.angle_noise_rel * rng.standard_normal((chunk, 4))
