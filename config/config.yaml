@@ -47,12 +47,22 @@ stepping:
   robustness:
     conditions: [middle_sideways, middle_forward, front_forward, hind_forward]
     duration_s: 12.0
-    seeds: [11]                      # add seeds / levels for the larger sweep (opt-in, slower)
+    seeds: [11, 12, 13]              # add seeds / levels for the larger sweep (opt-in, slower)
     levels:
       angle: [0.0, 0.01, 0.02, 0.05, 0.1]
       activation: [0.0, 0.25, 0.5, 1.0]
-    stable: {min_conformity: 0.8, max_period_cv: 0.1, min_cycle_fraction: 0.5}
+    # thesis criterion (stable coordination; max_cycle_fraction catches the collapse into high-frequency
+    # stepping of section 2.4.3.1); the strict criterion (every raw sequence normal) is reported beside it
+    stable: {min_conformity: 0.8, max_period_cv: 0.1, min_cycle_fraction: 0.5, max_cycle_fraction: 1.5}
   video: {duration_s: 5.0, fps: 20, width: 320, height: 240, camera: leg}
+  # working-point map (issue 14): every free model parameter x (1 + level), one at a time, then the two
+  # most sensitive on a grid; ~100 runs of 6 s per condition (~2-3 CPU min in all). Full sweep (opt-in):
+  # levels [-0.3, -0.2, -0.1, 0.1, 0.2, 0.3], map_levels of 7, duration_s 12.
+  working_point:
+    conditions: [middle_sideways, middle_forward, front_forward, hind_forward]
+    duration_s: 6.0
+    levels: [-0.3, 0.3]
+    map_levels: [-0.3, -0.15, 0.0, 0.15, 0.3]
   model: {}
 
 simulation:

@@ -154,6 +154,24 @@ rule stepping_robustness:
         "../scripts/stepping_robustness.py"
 
 
+rule stepping_working_point:
+    output:
+        oat=RESULTS / "tables" / "stepping_working_point.tsv",
+        map=RESULTS / "tables" / "stepping_working_point_map.tsv",
+        summary=report(RESULTS / "tables" / "stepping_working_point_summary.tsv",
+                       caption="../report/stepping_working_point.rst", category="Chapter 2", subcategory="Working point"),
+        figure=report(RESULTS / "figures" / "stepping_working_point.png", caption="../report/stepping_working_point.rst",
+                      category="Chapter 2", subcategory="Working point"),
+    log:
+        "logs/stepping/working_point.log",
+    params:
+        section=STEP,
+    conda:
+        ENV
+    script:
+        "../scripts/stepping_working_point.py"
+
+
 rule stepping_video:
     output:
         report(STEP_DIR / "{condition}" / "video.mp4", caption="../report/stepping_video.rst", category="Chapter 2",
@@ -172,6 +190,7 @@ ALL_TARGETS.append(str(RESULTS / "tables" / "table_2_1.tsv"))
 ALL_TARGETS.append(str(RESULTS / "tables" / "stepping_summary.tsv"))
 ALL_TARGETS.append(str(RESULTS / "tables" / "stepping_robustness.tsv"))
 ALL_TARGETS.append(str(RESULTS / "figures" / "stepping_robustness.png"))
+ALL_TARGETS.append(str(RESULTS / "figures" / "stepping_working_point.png"))
 for _c in STEP_CONDITIONS:
     ALL_TARGETS.append(str(RESULTS / "figures" / f"{STEP_FIG[_c]}.png"))
     ALL_TARGETS.append(str(RESULTS / "tables" / f"{STEP_TABLE[_c]}.tsv"))

@@ -92,6 +92,7 @@ properties:
               min_conformity: {type: number, minimum: 0, maximum: 1}
               max_period_cv: {type: number, exclusiveMinimum: 0}
               min_cycle_fraction: {type: number, minimum: 0}
+              max_cycle_fraction: {type: number, minimum: 0}
             required: [min_conformity, max_period_cv, min_cycle_fraction]
         required: [conditions, duration_s, seeds, levels, stable]
       video:
@@ -103,6 +104,17 @@ properties:
           height: {type: integer, minimum: 16}
           camera: {type: string}
         required: [duration_s, fps, width, height, camera]
+      working_point:
+        type: object
+        properties:
+          conditions:
+            type: array
+            minItems: 1
+            items: {enum: [middle_sideways, middle_forward, front_forward, hind_forward]}
+          duration_s: {type: number, exclusiveMinimum: 0}
+          levels: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: -1}}
+          map_levels: {type: array, minItems: 2, items: {type: number, exclusiveMinimum: -1}}
+        required: [conditions, duration_s, levels, map_levels]
       model: {type: object}
     required: [conditions, duration_s, timestep_s, control_interval_s, record_interval_s, figure_window_s, criteria, robustness, video, model]
   simulation:

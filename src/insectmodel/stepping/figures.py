@@ -67,16 +67,66 @@ def robustness_figure(table: pd.DataFrame):
     fig, axes = plt.subplots(1, len(kinds), figsize=(5 * len(kinds), 3.6), squeeze=False)
     for ax, kind in zip(axes[0], kinds):
         sub = table[table["noise"] == kind]
-        for cond, g in sub.groupby("condition", sort=True):
-            g = g.groupby("level", sort=True).agg(conformity=("conformity", "mean"), stable=("stable", "mean"))
-            ax.plot(g.index * 100, g["conformity"], marker="o", label=f"{cond}")
+        for i, (cond, g) in enumerate(sub.groupby("condition", sort=True)):
+            agg = dict(conformity=("conformity", "mean"), stable=("stable", "mean"))
+            if "strict_conformity" in g:
+                agg["strict"] = ("strict_conformity", "mean")
+            g = g.groupby("level", sort=True).agg(**agg)
+            ax.plot(g.index * 100, g["stable"], marker="o", color=f"C{i}", label=f"{cond}: stable runs (thesis)")
+            ax.plot(g.index * 100, g["conformity"], ls=":", color=f"C{i}", lw=1, label=f"{cond}: conformity")
+            if "strict" in g:
+                ax.plot(g.index * 100, g["strict"], ls="--", color=f"C{i}", lw=1, label=f"{cond}: strict conformity")
         ax.axvline(100 * thesis_level[kind], color="0.4", ls="--", lw=1, label="thesis: tolerated")
         ax.set_xlabel(f"{kind} noise [% relative s.d.]")
-        ax.set_ylabel("fraction of conforming cycles")
+        ax.set_ylabel("fraction (mean over seeds)")
         ax.set_ylim(-0.05, 1.05)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=5)
     fig.suptitle("Robustness of stepping to sensory (angle) and motor (activation) noise (section 2.4.3.1)",
+                 fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def working_point_figure(oat: pd.DataFrame, maps: pd.DataFrame, summary: pd.DataFrame):
+    """Per condition: the one-at-a-time box (parameter x level, normal loop or not) and the two-parameter map."""
+    import numpy as np
+
+    conds = list(summary["condition"])
+    fig, axes = plt.subplots(len(conds), 2, figsize=(10, 1.2 + 3.6 * len(conds)), squeeze=False,
+                             gridspec_kw={"width_ratios": [1.4, 1]})
+    cmap = matplotlib.colors.ListedColormap(["#d9534f", "#5cb85c"])
+    for row, cond in zip(axes, conds):
+        g = oat[(oat.condition == cond) & (oat.parameter != "default")]
+        params = list(dict.fromkeys(g["parameter"]))
+        levels = sorted(g["level"].unique())
+        z = np.full((len(params), len(levels)), np.nan)
+        for _, r in g.iterrows():
+            z[params.index(r["parameter"]), levels.index(r["level"])] = float(bool(r["normal_loop"]))
+        ax = row[0]
+        ax.imshow(z, aspect="auto", cmap=cmap, vmin=0, vmax=1, interpolation="nearest")
+        ax.set_yticks(range(len(params)), params, fontsize=5)
+        ax.set_xticks(range(len(levels)), [f"{100 * lv:+.0f} %" for lv in levels], fontsize=7)
+        s = summary[summary.condition == cond].iloc[0]
+        ax.set_title(f"{cond}: one at a time, {100 * s['fraction_normal_one_at_a_time']:.0f} % normal loop "
+                     "(green)", fontsize=8)
+        ax = row[1]
+        m = maps[maps.condition == cond]
+        if len(m):
+            l1 = sorted(m["level_1"].unique())
+            l2 = sorted(m["level_2"].unique())
+            zz = np.full((len(l2), len(l1)), np.nan)
+            for _, r in m.iterrows():
+                zz[l2.index(r["level_2"]), l1.index(r["level_1"])] = float(bool(r["normal_loop"]))
+            ax.imshow(zz, origin="lower", cmap=cmap, vmin=0, vmax=1, interpolation="nearest")
+            ax.set_xticks(range(len(l1)), [f"{100 * v:+.0f}" for v in l1], fontsize=7)
+            ax.set_yticks(range(len(l2)), [f"{100 * v:+.0f}" for v in l2], fontsize=7)
+            ax.set_xlabel(f"{m['parameter_1'].iloc[0]} [%]", fontsize=7)
+            ax.set_ylabel(f"{m['parameter_2'].iloc[0]} [%]", fontsize=7)
+            ax.set_title(f"two most sensitive: {100 * s['fraction_normal_map']:.0f} % normal loop", fontsize=8)
+        else:
+            ax.axis("off")
+    fig.suptitle("Working-point map: normal loop of Tables 2.6/2.8/2.10/2.12 under +-30 % parameter changes",
                  fontsize=9)
     fig.tight_layout()
     return fig

@@ -123,7 +123,8 @@ def robustness_sweep(section: dict, out_tsv, tolerance_tsv, out_png):
     st = rb["stable"]
     table = robustness.sweep(base, rb["conditions"], rb["levels"], rb["seeds"], st["min_conformity"],
                              st["max_period_cv"], st["min_cycle_fraction"],
-                             start_s=float(section["criteria"]["analysis_start_s"]))
+                             start_s=float(section["criteria"]["analysis_start_s"]),
+                             max_cycle_fraction=float(st.get("max_cycle_fraction", float("inf"))))
     write_tsv(table, out_tsv)
     write_tsv(robustness.tolerance(table), tolerance_tsv)
     figures.save_png(figures.robustness_figure(table), out_png)
@@ -136,3 +137,29 @@ def video(section: dict, condition: str, out_mp4):
     return render.render_video(run_config(section, condition), out_mp4, duration_s=float(v["duration_s"]),
                                fps=int(v["fps"]), width=int(v["width"]), height=int(v["height"]),
                                camera=str(v["camera"]))
+
+
+def working_point(section: dict, oat_tsv, map_tsv, summary_tsv, out_png, log=None):
+    """Working-point map (issue 14): one-at-a-time box and two-parameter map per condition."""
+    import time
+
+    from insectmodel.stepping import workingpoint
+
+    wp = section["working_point"]
+    crit = dict(section["criteria"], full_duration_s=float(section["duration_s"]))
+    oats, maps = [], []
+    for cond in wp["conditions"]:
+        c0 = time.process_time()
+        base = run_config(section, cond, duration_s=float(wp["duration_s"]))
+        oat = workingpoint.one_at_a_time(base, crit, wp["levels"])
+        names = workingpoint.most_sensitive(oat, 2)
+        maps.append(workingpoint.two_parameter_map(base, crit, names, wp["map_levels"]))
+        oats.append(oat)
+        if log:
+            log.info("%s: %d runs, %.1f CPU s", cond, len(oat) + len(maps[-1]), time.process_time() - c0)
+    oat, mp = pd.concat(oats, ignore_index=True), pd.concat(maps, ignore_index=True)
+    summ = workingpoint.summarize(oat, mp)
+    write_tsv(oat, oat_tsv)
+    write_tsv(mp, map_tsv)
+    write_tsv(summ, summary_tsv)
+    figures.save_png(figures.working_point_figure(oat, mp, summ), out_png)

@@ -21,7 +21,17 @@ NOISE_FIELD = {"angle": "angle_noise_rel", "activation": "activation_noise_rel"}
 
 
 def sweep(base: simulate.RunConfig, conditions, levels: dict[str, list[float]], seeds: list[int],
-          min_conformity: float, max_cv: float, min_cycle_fraction: float, start_s: float = 0.0) -> pd.DataFrame:
+          min_conformity: float, max_cv: float, min_cycle_fraction: float, start_s: float = 0.0,
+          max_cycle_fraction: float = float("inf")) -> pd.DataFrame:
+    """Every (condition, noise, level, seed) run with two verdicts.
+
+    ``stable`` is the thesis's criterion, stable coordination over the run (section 2.4.3.1: noise
+    "tolerated without losing stable inter joint coordination"; its failure mode is a cycle that gets
+    "shorter and shorter until it ends in functionless, high-frequency oscillations"): at least
+    `min_conformity` of the cycles run through the normal phases (macro sequence), the period CV stays
+    below `max_cv` and the cycle count stays within [min, max]_cycle_fraction of the noise-free run.
+    ``strict_stable`` asks the same with every cycle's raw state sequence exactly the normal one.
+    """
     rows = []
     for cond in conditions:
         ref = simulate.run(replace(base, condition=cond))
@@ -38,10 +48,13 @@ def sweep(base: simulate.RunConfig, conditions, levels: dict[str, list[float]], 
                     s = analysis.summary(res.transitions, cond, base.duration_s, start_s=start_s)
                     frac = s["cycles"] / ref_cycles if ref_cycles else 0.0
                     cv_ok = bool(np.isfinite(s["period_cv"]) and s["period_cv"] < max_cv)
-                    stable = bool(s["conformity"] >= min_conformity and cv_ok and frac >= min_cycle_fraction)
+                    count_ok = bool(min_cycle_fraction <= frac <= max_cycle_fraction)
+                    stable = bool(s["conformity"] >= min_conformity and cv_ok and count_ok)
+                    strict = bool(s["strict_conformity"] >= 1.0 and cv_ok and count_ok)
                     rows.append(dict(condition=cond, noise=kind, level=float(level), seed=int(seed),
                                      cycles=s["cycles"], cycle_fraction=frac, period_mean_s=s["period_mean_s"],
-                                     period_cv=s["period_cv"], conformity=s["conformity"], stable=stable))
+                                     period_cv=s["period_cv"], conformity=s["conformity"],
+                                     strict_conformity=s["strict_conformity"], stable=stable, strict_stable=strict))
     return pd.DataFrame(rows).sort_values(["condition", "noise", "level", "seed"], kind="stable").reset_index(drop=True)
 
 
@@ -49,9 +62,7 @@ def tolerance(table: pd.DataFrame) -> pd.DataFrame:
     """Tolerated and breakdown level per condition and noise type, with the thesis's tolerance."""
     thesis = reference.item("noise_tolerance_chapter_2")
     thesis_level = {"angle": thesis["joint_angle_rel"], "activation": thesis["muscle_activation_rel"]}
-    rows = []
-    for (cond, kind), g in table.groupby(["condition", "noise"], sort=True):
-        per_level = g.groupby("level", sort=True)["stable"].all()
+    def levels(per_level):
         tolerated, breakdown = float("nan"), float("nan")
         for level, ok in per_level.items():
             if ok:
@@ -59,7 +70,18 @@ def tolerance(table: pd.DataFrame) -> pd.DataFrame:
             else:
                 breakdown = level
                 break
-        rows.append(dict(condition=cond, noise=kind, tolerated_level=tolerated, breakdown_level=breakdown,
-                         thesis_tolerated_level=float(thesis_level[kind]),
-                         max_level_tested=float(per_level.index.max())))
+        return tolerated, breakdown
+
+    rows = []
+    for (cond, kind), g in table.groupby(["condition", "noise"], sort=True):
+        tol, brk = levels(g.groupby("level", sort=True)["stable"].all())
+        row = dict(condition=cond, noise=kind, tolerated_level=tol, breakdown_level=brk)
+        if "strict_stable" in g:
+            row["strict_tolerated_level"], row["strict_breakdown_level"] = levels(
+                g.groupby("level", sort=True)["strict_stable"].all())
+        t = float(thesis_level[kind])
+        row.update(thesis_tolerated_level=t, seeds=int(g["seed"].nunique()),
+                   stable_at_thesis_level=bool(g.loc[np.isclose(g.level, t), "stable"].all()) if np.isclose(g.level, t).any() else None,
+                   max_level_tested=float(g["level"].max()))
+        rows.append(row)
     return pd.DataFrame(rows)
