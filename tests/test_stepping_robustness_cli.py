@@ -54,3 +54,15 @@ def test_cli_stepping_run_writes_table_and_prints_summary(tmp_path, capsys):
     assert t["time_s"].iloc[-1] == pytest.approx(2.0, abs=0.01)
     with pytest.raises(SystemExit, match="not found"):
         cli.main(["stepping-run", "--condition", "middle_sideways", "--out", str(out), "--config", "nope.yaml"])
+
+
+def test_coordination_allows_stance_reentries_but_not_foreign_states_or_lost_phases():
+    from insectmodel.stepping import analysis
+
+    n = ("PLE", "PDE", "RDF", "RDE", "RLE")
+    assert analysis.coordinated(n, n)
+    assert analysis.coordinated(("PLE", "PDE", "RDF", "PDE", "RDF", "RDE", "RDF", "RDE", "RLE"), n)
+    assert not analysis.coordinated(("PLE", "PDE", "RDF", "RDE", "RLF"), n)  # dashed path
+    assert not analysis.coordinated(("PLE", "PDE", "RDF", "RLE"), n)  # RDE phase lost
+    assert not analysis.coordinated(("EL", "FL"), ("EL", "ED", "FD"))  # premature swing
+    assert not analysis.coordinated(("PLE", "RDF", "PDE", "RDE", "RLE"), n)  # order

@@ -100,6 +100,18 @@ def cycles(transitions: pd.DataFrame, condition: str, strict: bool = False,
     return Cycles(times, np.diff(times), seqs, conf)
 
 
+def coordinated(sequence, normal) -> bool:
+    """A cycle keeps the thesis's inter-joint coordination (section 2.4.3.1) when it visits only states of
+    the normal loop and enters them first in the normal order; returns to an earlier stance state (a
+    touch-down bounce, an RDF/RDE re-entry) are allowed.  A premature swing (EL -> FL), the dashed paths
+    (RLF) or a lost phase are not."""
+    normal = tuple(normal)
+    if any(st not in normal for st in sequence):
+        return False
+    first = tuple(dict.fromkeys(sequence))
+    return first == normal
+
+
 def summary(transitions: pd.DataFrame, condition: str, duration_s: float,
             sliding_max_dwell_s: float = DEFAULT_SLIDING_MAX_DWELL_S, start_s: float = 0.0) -> dict:
     """Stepping summary: cycles, mean period, period CV, conformity fraction (macro and strict)."""
@@ -117,6 +129,7 @@ def summary(transitions: pd.DataFrame, condition: str, duration_s: float,
         "period_cv": cv,
         "conforming_cycles": int(c.conforming.sum()),
         "conformity": float(c.conforming.mean()) if c.n else 0.0,
+        "coordination": float(np.mean([coordinated(q, normal_sequence(condition)) for q in c.sequences])) if c.n else 0.0,
         "strict_cycles": int(strict.n),
         "strict_conformity": float(strict.conforming.mean()) if strict.n else 0.0,
         "transitions": int(len(transitions)),

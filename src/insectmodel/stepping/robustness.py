@@ -28,9 +28,10 @@ def sweep(base: simulate.RunConfig, conditions, levels: dict[str, list[float]], 
     ``stable`` is the thesis's criterion, stable coordination over the run (section 2.4.3.1: noise
     "tolerated without losing stable inter joint coordination"; its failure mode is a cycle that gets
     "shorter and shorter until it ends in functionless, high-frequency oscillations"): at least
-    `min_conformity` of the cycles run through the normal phases (macro sequence), the period CV stays
-    below `max_cv` and the cycle count stays within [min, max]_cycle_fraction of the noise-free run.
-    ``strict_stable`` asks the same with every cycle's raw state sequence exactly the normal one.
+    `min_conformity` of the cycles are coordinated (:func:`analysis.coordinated`: only normal-loop states,
+    entered in the normal order), the period CV stays below `max_cv` and the cycle count stays within
+    [min, max]_cycle_fraction of the noise-free run.  ``strict_stable`` asks the same with every cycle's
+    raw state sequence exactly the normal one (``conformity``, the macro-sequence fraction, is reported).
     """
     rows = []
     for cond in conditions:
@@ -49,11 +50,12 @@ def sweep(base: simulate.RunConfig, conditions, levels: dict[str, list[float]], 
                     frac = s["cycles"] / ref_cycles if ref_cycles else 0.0
                     cv_ok = bool(np.isfinite(s["period_cv"]) and s["period_cv"] < max_cv)
                     count_ok = bool(min_cycle_fraction <= frac <= max_cycle_fraction)
-                    stable = bool(s["conformity"] >= min_conformity and cv_ok and count_ok)
+                    stable = bool(s["coordination"] >= min_conformity and cv_ok and count_ok)
                     strict = bool(s["strict_conformity"] >= 1.0 and cv_ok and count_ok)
                     rows.append(dict(condition=cond, noise=kind, level=float(level), seed=int(seed),
                                      cycles=s["cycles"], cycle_fraction=frac, period_mean_s=s["period_mean_s"],
-                                     period_cv=s["period_cv"], conformity=s["conformity"],
+                                     period_cv=s["period_cv"], coordination=s["coordination"],
+                                     conformity=s["conformity"],
                                      strict_conformity=s["strict_conformity"], stable=stable, strict_stable=strict))
     return pd.DataFrame(rows).sort_values(["condition", "noise", "level", "seed"], kind="stable").reset_index(drop=True)
 
