@@ -52,3 +52,11 @@ def test_ranking_and_fractions_on_a_known_table():
     s = workingpoint.summarize(oat, maps).iloc[0]
     assert s["fraction_normal_one_at_a_time"] == pytest.approx(4 / 8) and s["n_parameters"] == 4
     assert s["fraction_normal_map"] == pytest.approx(1 / 9) and s["failing_parameters"] == "b c d"
+
+
+def test_tread_band_axes_select_the_plate_joints():
+    m = body.build_model(body.BodySpec("R2"), body.model_params({"ground": {"slide_axes": ["x"]}}, "middle_forward"))
+    assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "tread_x") >= 0
+    assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "tread_y") < 0
+    m2 = body.build_model(body.BodySpec("R1"), body.model_params(None, "front_forward"))  # slippery: no plate
+    assert mujoco.mj_name2id(m2, mujoco.mjtObj.mjOBJ_BODY, "tread_plate") < 0

@@ -113,6 +113,10 @@ ground:
   friction: 1.0             # tarsus-plate Coulomb friction
   half_size_mm: 5000.0      # the plate is wide enough for the whole run's belt travel
   thickness_mm: 1.0
+  # directions the plate slides in (body x = along the body axis, y = lateral): [x, y] is a plate that
+  # loads any horizontal tarsus motion; [x] a tread-band running along the body (forward walking), [y]
+  # one running across it
+  slide_axes: [x, y]
 
 # Per-condition overrides (applied after the keys above, before config's `model:`).  The front and hind
 # legs do not step on the tread-plate with the Table 2.5 activations and any muscle scaling found so

@@ -54,7 +54,8 @@ def _default_model_params() -> dict[str, Any]:
 def _merge(base: dict, over: dict, where: str = "model") -> dict:
     out = copy.deepcopy(base)
     for k, v in (over or {}).items():
-        if k not in out and not where.startswith("model.leg_overrides"):  # per-leg keys: checked in leg_params
+        # per-leg / per-condition override sets may add keys: checked when they are applied
+        if k not in out and not where.startswith(("model.leg_overrides", "model.condition_overrides")):
             raise KeyError(f"stepping {where}: unknown key {k!r}; known keys: {sorted(out)}")
         if k in out and isinstance(out[k], dict) and isinstance(v, dict) and out[k]:
             out[k] = _merge(out[k], v, f"{where}.{k}")
@@ -74,7 +75,7 @@ def model_params(overrides: dict | None = None, condition: str | None = None) ->
     if condition is not None:
         cond_over = _merge(base.get("condition_overrides") or {}, overrides.pop("condition_overrides", None) or {},
                            "model.condition_overrides") if "condition_overrides" in base else {}
-        base = _merge(base, cond_over.get(condition) or {}, f"model.condition_overrides.{condition}")
+        base = _merge(base, cond_over.get(condition) or {}, f"model (condition_overrides[{condition}])")
     return _merge(base, overrides)
 
 
@@ -198,6 +199,8 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
         thick = float(ground["thickness_mm"])
         pb = ET.SubElement(world, "body", name="tread_plate", pos=_fmt(p["leg_insertion_x"][step_type], 0, -thick))
         for ax, axis in (("x", "1 0 0"), ("y", "0 1 0")):
+            if ax not in ground.get("slide_axes", ["x", "y"]):
+                continue
             ET.SubElement(pb, "joint", name=f"tread_{ax}", type="slide", axis=axis,
                           damping=_fmt(ground["damping_mN_s_mm"]), armature="0")
         ET.SubElement(
@@ -294,7 +297,7 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
     # not can be decided by performing a collision detection"): number of contacts, deepest distance
     ET.SubElement(sens, "contact", name="collision", geom1=f"{leg}_tibia", data="found dist", reduce="mindist")
 
-    key_q = [0.0, 0.0] if plate else []  # tread-plate slides first (world body defined before the trunk)
+    key_q = [0.0] * len(ground.get("slide_axes", ["x", "y"])) if plate else []  # tread-plate slides first (world body defined before the trunk)
     key_q += [0.0, 0.0, z0, 1.0, 0.0, 0.0, 0.0]
     for side in SIDES:
         for lt in LEG_TYPES:
