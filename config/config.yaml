@@ -7,6 +7,27 @@ reports_dir: reports
 validation:
   # relative tolerance on the sample interval before a trace counts as irregularly sampled
   sample_interval_rtol: 0.01
+  # resource limits of the readers (issue 11; docs/raw-data-format.md "Damaged and hostile input").
+  # Defaults: ~100x the largest shipped file (58401 rows, 1.8 MB decompressed); one reader < 0.5 GiB.
+  limits:
+    max_file_bytes: 67108864           # any one trace file as stored (64 MiB)
+    max_decompressed_bytes: 134217728  # a .csv.gz trace after decompression (128 MiB)
+    max_rows_per_trace: 2000000
+    max_text_file_bytes: 4194304       # metadata.yaml, trials.csv, patterns/*.csv (4 MiB)
+    yaml_max_depth: 16                 # nesting of metadata.yaml
+    yaml_max_aliases: 32               # alias uses (*name) in metadata.yaml
+    yaml_max_nodes: 10000              # nodes of metadata.yaml after alias expansion
+    max_seconds_per_folder: 300        # remaining trials are rejected past this; the process is stopped at 1.5x + 30 s
+  # bounds of the semantic checks; every message states the bound it applies
+  plausibility:
+    max_abs_force_mN: 1000.0           # larger: force in uN instead of mN (shipped animals: <= 287 mN)
+    max_abs_length_mm: 5.0             # lever length re rest length; larger: um instead of mm (shipped: <= 0.47 mm)
+    min_sample_rate_hz: 50.0           # lower: time in ms instead of s (shipped: 200 Hz - 10 kHz)
+    max_sample_rate_hz: 1000000.0
+    max_stim_frequency_hz: 1000.0      # thesis trains 40-200 Hz
+    max_pulse_width_ms: 10.0           # thesis 0.5 ms
+    stim_onset_tolerance_s: 0.002      # first stimulus pulse vs the sheet's settings (at least 2 samples)
+    length_offset_tolerance_mm: 0.05   # lever length during a force_length train vs length_offset_mm
 
 virtual_lab:
   # settings of the simulated preparation/lever/session (docs/virtual-lab.md)

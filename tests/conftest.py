@@ -56,7 +56,8 @@ def write_small_animal(folder: Path, animal_id: str | None = None) -> Path:
     for i, f in enumerate((40, 60, 80)):
         add(f"T0{3 + i}", "isometric_train", "train", make_trace(pulses=0.1 + np.arange(0, 0.5, 1 / f)),
             stim_onset_s=0.1, stim_frequency_hz=f, stim_pulse_width_ms=0.5, stim_duration_s=0.5, length_offset_mm=0)
-    add("T06", "force_length", "train", make_trace(pulses=[0.1]), stim_onset_s=0.1, stim_frequency_hz=40,
+    add("T06", "force_length", "train", make_trace(pulses=[0.1], length=lambda t: np.full_like(t, -0.1)),
+        stim_onset_s=0.1, stim_frequency_hz=40,
         stim_pulse_width_ms=0.5, stim_duration_s=0.5, length_offset_mm=-0.1)
     add("T07", "quick_release", "train", make_trace(pulses=[0.1]), stim_onset_s=0.1, stim_frequency_hz=80,
         stim_pulse_width_ms=0.5, stim_duration_s=0.8, length_offset_mm=0, counter_force_rel=0.25,

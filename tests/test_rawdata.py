@@ -54,7 +54,8 @@ def _edit_trials(folder, fn):
      "line 3, column 'protocol'", "unknown protocol 'isometric_twitchy'"),
     (lambda d: d.assign(stim_frequency_hz=["100", "abc"] + list(d.stim_frequency_hz[2:])),
      "line 3, column 'stim_frequency_hz'", "not a number: 'abc'"),
-    (lambda d: d.assign(trial_id=["T01", "T01"] + list(d.trial_id[2:])), "line 3", "duplicate trial id 'T01'"),
+    (lambda d: d.assign(trial_id=["T01", "T01"] + list(d.trial_id[2:])), "line 2, column 'trial_id'",
+     "duplicate trial id 'T01': named by the rows 'T01' (line 2), 'T01' (line 3)"),
     (lambda d: d.assign(release_time_s=[""] * len(d)), "line 8, column 'release_time_s'", "required for protocol"),
 ])
 def test_trial_sheet_errors_name_file_line_and_problem(small_animal, edit, where, problem):

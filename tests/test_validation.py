@@ -42,7 +42,8 @@ def _rewrite(folder, tid, mutate):
     (lambda tr: tr.time_s.__setitem__(100, tr.time_s[98]), "monotonic_time", "line 102, column 'time_s'"),
     (lambda tr: tr.time_s.__setitem__(slice(300, None), tr.time_s[300:] + 0.01), "sample_rate",
      "line 302, column 'time_s'"),
-    (lambda tr: tr.force_mN.__setitem__(slice(None), tr.force_mN * 1e4), "units", "column 'force_mN'"),
+    # force in uN: reported at the largest sample (the twitch-free train trace is flat: the first)
+    (lambda tr: tr.force_mN.__setitem__(slice(None), tr.force_mN * 1e4), "units", "line 2, column 'force_mN'"),
 ])
 def test_trace_problems_reject_only_that_trial(small_animal, mutate, check, where):
     path = _rewrite(small_animal, "T04", mutate)

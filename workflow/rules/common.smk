@@ -2,7 +2,7 @@
 import json
 from pathlib import Path
 
-from insectmodel.rawdata import discover_animals
+from insectmodel.rawdata import discover_animals, discover_rejected_folders
 
 RAW = Path(config["raw_data_dir"])
 RESULTS = Path(config["results_dir"])
@@ -12,6 +12,9 @@ ENV = "../envs/insectmodel.yaml"
 
 # One folder per animal under raw_data/: adding a folder adds the animal everywhere.
 ANIMALS = discover_animals(RAW)
+# Folders whose names the workflow cannot carry (or symlinked folders): listed as rejected in the
+# validation summary and the report, never given to a rule (issue 11).
+REJECTED_FOLDERS = [list(r) for r in discover_rejected_folders(RAW)]
 
 
 wildcard_constraints:
@@ -21,7 +24,8 @@ wildcard_constraints:
 def raw_files_of(animal):
     """Every file of one animal folder, so that a changed trace re-runs its animal."""
     folder = RAW / animal
-    return sorted(str(p) for p in folder.rglob("*") if p.is_file())
+    # symlinks are not followed (validation rejects the trials that name one)
+    return sorted(str(p) for p in folder.rglob("*") if p.is_file() and not p.is_symlink())
 
 
 def animal_raw_files(wildcards):

@@ -24,6 +24,9 @@ rule validation_summary:
         RESULTS / "validation" / "summary.tsv",
     log:
         "logs/validate/summary.log",
+    params:
+        # folders that cannot be animals (names outside the allowed pattern, symlinks): listed, never run
+        rejected=REJECTED_FOLDERS,
     conda:
         ENV
     script:

@@ -15,6 +15,32 @@ properties:
       sample_interval_rtol:
         type: number
         exclusiveMinimum: 0
+      limits:
+        type: object
+        description: resource limits of the readers (insectmodel.rawdata.Limits)
+        properties:
+          max_file_bytes: {type: integer, minimum: 1}
+          max_decompressed_bytes: {type: integer, minimum: 1}
+          max_rows_per_trace: {type: integer, minimum: 2}
+          max_text_file_bytes: {type: integer, minimum: 1}
+          yaml_max_depth: {type: integer, minimum: 2}
+          yaml_max_aliases: {type: integer, minimum: 0}
+          yaml_max_nodes: {type: integer, minimum: 10}
+          max_seconds_per_folder: {type: number, exclusiveMinimum: 0}
+        additionalProperties: false
+      plausibility:
+        type: object
+        description: bounds of the semantic checks (insectmodel.validation.Plausibility)
+        properties:
+          max_abs_force_mN: {type: number, exclusiveMinimum: 0}
+          max_abs_length_mm: {type: number, exclusiveMinimum: 0}
+          min_sample_rate_hz: {type: number, minimum: 0}
+          max_sample_rate_hz: {type: number, exclusiveMinimum: 0}
+          max_stim_frequency_hz: {type: number, exclusiveMinimum: 0}
+          max_pulse_width_ms: {type: number, exclusiveMinimum: 0}
+          stim_onset_tolerance_s: {type: number, minimum: 0}
+          length_offset_tolerance_mm: {type: number, minimum: 0}
+        additionalProperties: false
     required: [sample_interval_rtol]
   virtual_lab:
     type: object

@@ -1,0 +1,9 @@
+# Default Snakemake profile of this workflow: Snakemake >= 8 reads profiles/default/ on its own
+# (see `snakemake --help`, --workflow-profile; `--workflow-profile none` switches it off).
+# An interrupted run (Ctrl-C, a killed job) leaves incomplete outputs; the next plain
+# `snakemake --cores all` re-creates them instead of stopping with IncompleteFilesException.
+rerun-incomplete: true
+# one failing job does not stop the independent ones (other animals, other stages)
+keep-going: true
+printshellcmds: true
+show-failed-logs: true
