@@ -818,23 +818,24 @@ def read_csv_trace(path: Path | str, limits: Limits = DEFAULT_LIMITS) -> Trace:
     if blank:
         line = body.count(b"\n", 0, blank.start()) + 2
         raise RawDataError(path, f"line {line}", "blank line inside the samples")
-    usecols = [header.index(c) for c in TRACE_COLUMNS]
-    kw = dict(header=None, names=header, usecols=usecols, quoting=csv.QUOTE_NONE, skip_blank_lines=True,
-              engine="c")
+    kw = dict(header=0, quoting=csv.QUOTE_NONE, skip_blank_lines=True, engine="c")
     try:
-        df = pd.read_csv(io.BytesIO(body), dtype=np.float64, keep_default_na=False, na_values=["nan", "NaN"],
-                         **kw)
+        df = pd.read_csv(io.BytesIO(data), dtype=np.float64, keep_default_na=False, na_values=["nan", "NaN"], **kw)
         numeric = True
     except (ValueError, pd.errors.ParserError) as exc:
         m = re.search(r"Expected (\d+) fields in line (\d+), saw (\d+)", str(exc))
-        if m:
-            raise RawDataError(path, f"line {int(m[2]) + 1}",
-                               f"row has {m[3]} fields, the header {m[1]}") from None
+        if m:  # pandas counts file lines from the header (line 1)
+            raise RawDataError(path, f"line {m[2]}", f"row has {m[3]} fields, the header {m[1]}") from None
         try:
-            df = pd.read_csv(io.BytesIO(body), dtype=str, keep_default_na=False, **kw)
+            df = pd.read_csv(io.BytesIO(data), dtype=str, keep_default_na=False, **kw)
         except (ValueError, pd.errors.ParserError) as exc2:
             raise RawDataError(path, None, f"cannot be parsed as CSV ({exc2})") from None
+        short = np.flatnonzero(df.isna().to_numpy().any(axis=1))  # a missing field (an empty one is '')
+        if short.size:
+            raise RawDataError(path, f"line {int(short[0]) + 2}",
+                               f"row has fewer fields than the header ({len(header)})")
         numeric = False
+    df.columns = header
     if len(df) != n_rows:
         raise RawDataError(path, None, f"{len(df)} samples parsed from {n_rows} lines; rows with too few fields?")
     if df.empty:
@@ -850,6 +851,10 @@ def read_csv_trace(path: Path | str, limits: Limits = DEFAULT_LIMITS) -> Trace:
             bad = np.flatnonzero(nan & (s.str.strip().str.lower() != "nan").to_numpy()) if nan.any() else nan[:0]
             if bad.size:
                 i = int(bad[0])
+                if s.iloc[i] == "":
+                    k = _nth_line(data, i + 2).count(b",") + 1
+                    if k != len(header):
+                        raise RawDataError(path, f"line {i + 2}", f"row has {k} fields, the header {len(header)}")
                 raise RawDataError(path, f"line {i + 2}, column {col!r}",
                                    f"not a number: {s.iloc[i][:40]!r}" + (f" ({bad.size} such values)"
                                                                          if bad.size > 1 else ""))
@@ -859,6 +864,17 @@ def read_csv_trace(path: Path | str, limits: Limits = DEFAULT_LIMITS) -> Trace:
     if bom:
         tr.settings["bom"] = True
     return tr
+
+
+def _nth_line(data: bytes, n: int) -> bytes:
+    """Line ``n`` (1-based) of ``data`` (error path only: linear scan)."""
+    start = 0
+    for _ in range(n - 1):
+        start = data.find(b"\n", start) + 1
+        if start == 0:
+            return b""
+    end = data.find(b"\n", start)
+    return data[start:end if end >= 0 else len(data)].rstrip(b"\r")
 
 
 def _decimals(body: bytes) -> int | None:

@@ -185,9 +185,13 @@ def check_trace(trace: rawdata.Trace, path: str, sample_interval_rtol: float = 0
     pl = plausibility or Plausibility()
     problems = []
     ddf = str(path).lower().endswith(".ddf")
+    first_line = _ddf_first_data_line(path) if ddf else None
 
     def at(i: int, col: str) -> str:
-        return f"sample {i}, channel {col!r}" if ddf else f"line {i + 2}, column {col!r}"
+        if ddf:
+            line = f"line {first_line + i}, " if first_line else ""
+            return f"{line}sample {i}, channel {DDF_CHANNEL_OF.get(col, col)}"
+        return f"line {i + 2}, column {col!r}"
 
     if trace.n < 2:
         return [("samples", "", f"only {trace.n} sample(s); a trace needs at least 2")]
@@ -223,9 +227,10 @@ def check_trace(trace: rawdata.Trace, path: str, sample_interval_rtol: float = 0
                                  f"({t[j]:.6g} s -> {t[i]:.6g} s){also}"))
             rate = 1.0 / med if med > 0 else math.inf
             if rate < pl.min_sample_rate_hz:
-                problems.append(("units", "column 'time_s'",
+                hint = "the file's 'Sample Frequency (Hz)' is wrong?" if ddf else "time in ms instead of s?"
+                problems.append(("units", "column 'time_s'" if not ddf else "header 'Sample Frequency (Hz)'",
                                  f"sample interval {med:.4g} s ({rate:.4g} Hz) is below the minimum sample rate "
-                                 f"{pl.min_sample_rate_hz:g} Hz (validation.plausibility): time in ms instead of s?"))
+                                 f"{pl.min_sample_rate_hz:g} Hz (validation.plausibility): {hint}"))
             elif rate > pl.max_sample_rate_hz:
                 problems.append(("units", "column 'time_s'",
                                  f"sample rate {rate:.4g} Hz is above the maximum {pl.max_sample_rate_hz:g} Hz "
@@ -244,6 +249,26 @@ def check_trace(trace: rawdata.Trace, path: str, sample_interval_rtol: float = 0
                          f"(limit {pl.max_abs_length_mm:g} mm, validation.plausibility; working range about +-0.3 mm): "
                          "length in um instead of mm, or an absolute length?"))
     return problems
+
+
+# trace column -> the .ddf channel it is read from (insectmodel.ddf)
+DDF_CHANNEL_OF = {"time_s": "Sample", "length_mm": "AI0", "force_mN": "AI1", "stim_V": "AI2"}
+
+
+def _ddf_first_data_line(path) -> int | None:
+    """1-based line of the first sample of a .ddf file (the line after the 'Sample ...' header)."""
+    try:
+        with open(path, "rb") as fh:
+            seen_block = False
+            for n, raw in enumerate(fh, start=1):
+                text = raw.strip()
+                if text.startswith(b"Test Data in Volts:"):
+                    seen_block = True
+                elif seen_block and text.startswith(b"Sample"):
+                    return n + 1
+    except OSError:
+        return None
+    return None
 
 
 def _blank(v) -> bool:
@@ -268,8 +293,14 @@ def _settings_problems(row: pd.Series, pl: Plausibility) -> list[tuple[str, str]
 
 
 def _ratio_hint(measured: float, declared: float, what: str) -> str:
-    if declared and measured and 500 <= abs(measured / declared) <= 2000:
-        return f"; the trace is 1000 times the sheet: {what}"
+    """A unit hint where the trace and the sheet differ by a factor of about 1000."""
+    if not declared or not measured:
+        return ""
+    r = abs(measured / declared)
+    if 500 <= r <= 2000:
+        return f"; the trace's value is about 1000 times the sheet's: {what.replace('SIDE', 'the trace')}"
+    if 1 / 2000 <= r <= 1 / 500:
+        return f"; the sheet's value is about 1000 times the trace's: {what.replace('SIDE', 'the sheet')}"
     return ""
 
 
@@ -482,7 +513,7 @@ def _validate_trial(folder: Path, row: pd.Series, tid: str, s: ValidationSetting
     for col in ("stim_onset_s", "release_time_s"):
         v = row[col]
         if not _blank(v) and not (t0 - dt <= v <= t1):
-            hint = _ratio_hint(t1, v, "time in ms?") if v > t1 else ""
+            hint = _ratio_hint(t1, v, "SIDE in ms instead of s?") if v > t1 else ""
             err("settings", sheet, f"trial {tid!r}, column {col!r}",
                 f"{col} = {v:g} s lies outside the trace ({t0:g} - {t1:g} s){hint}")
     kind = row["stim_kind"]
@@ -504,7 +535,7 @@ def _validate_trial(folder: Path, row: pd.Series, tid: str, s: ValidationSetting
         if expected[-1] > t1:
             err("pattern", ppath, f"line {len(spikes) + 1}",
                 f"the last spike ({spikes[-1]:g} s after the onset {row['stim_onset_s']:g} s = {expected[-1]:g} s) "
-                f"lies beyond the end of trial {tid!r}'s trace ({t1:g} s)")
+                f"lies beyond the end of the trace of trial {tid!r} ({t1:g} s)")
     elif kind != "none" and not _blank(row["stim_onset_s"]):
         expected = rawdata.stimulus_times_from_settings(row)
     if kind != "none":
@@ -516,7 +547,7 @@ def _validate_trial(folder: Path, row: pd.Series, tid: str, s: ValidationSetting
         elif expected is not None and expected.size:
             first, want = float(pulses[0]), float(expected[0])
             if abs(first - want) > tol:
-                hint = _ratio_hint(first, want, "time in ms instead of s?")
+                hint = _ratio_hint(first, want, "SIDE in ms instead of s?")
                 k = int(np.searchsorted(trace.time_s, first))
                 where = (f"sample {k}, channel 'stim_V'" if str(path).lower().endswith(".ddf")
                          else f"line {k + 2}, column 'stim_V'")
@@ -525,7 +556,7 @@ def _validate_trial(folder: Path, row: pd.Series, tid: str, s: ValidationSetting
                     f"(tolerance {tol:g} s){hint}")
             if kind == "train" and pulses.size >= 3 and not _blank(row["stim_frequency_hz"]):
                 spacing = float(np.median(np.diff(pulses)))
-                hint = _ratio_hint(spacing, 1.0 / row["stim_frequency_hz"], "time in ms instead of s?")
+                hint = _ratio_hint(spacing, 1.0 / row["stim_frequency_hz"], "time of SIDE in ms instead of s?")
                 if hint:
                     err("units", path, "column 'time_s'",
                         f"stimulus pulses {spacing:g} apart, the sheet's {row['stim_frequency_hz']:g} Hz train needs "
@@ -538,7 +569,7 @@ def _validate_trial(folder: Path, row: pd.Series, tid: str, s: ValidationSetting
             held = float(np.median(trace.length_mm[m]))
             want = float(row["length_offset_mm"])
             if abs(held - want) > pl.length_offset_tolerance_mm:
-                hint = _ratio_hint(held, want, "length in um instead of mm?")
+                hint = _ratio_hint(held, want, "SIDE in um instead of mm?")
                 err("length_offset", path, "column 'length_mm'",
                     f"the lever holds {held:.4g} mm during the stimulation, the sheet's length_offset_mm is {want:g} mm "
                     f"(tolerance {pl.length_offset_tolerance_mm:g} mm, validation.plausibility){hint}")
