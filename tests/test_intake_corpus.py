@@ -166,3 +166,19 @@ def test_guarded_validation_survives_a_hang_and_a_crash(good_animal, monkeypatch
     r = validate_animal_guarded(good_animal)
     assert r.valid and r.status() == validate_animal(good_animal).status()
     json.dumps(r.status())
+
+
+def test_simulation_leaves_out_trials_rejected_by_validation(good_animal, tmp_path):
+    import yaml
+
+    from insectmodel.simulation import pipeline
+    from insectmodel.simulation.experiments import load_trials
+
+    cfg = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "config.yaml").read_text())
+    cfg["results_dir"] = str(tmp_path)
+    s = pipeline.settings(cfg)
+    every = [t.trial_id for t in load_trials(good_animal, s, 1.41)]
+    assert "T08" in every and pipeline.rejected_trials_of(good_animal, s) == set()
+    (tmp_path / "validation").mkdir()
+    (tmp_path / "validation" / "X1.status.json").write_text(json.dumps({"rejected_trials": ["T08"]}))
+    assert [t.trial_id for t in pipeline.trials_of(good_animal, s)] == [i for i in every if i != "T08"]

@@ -63,7 +63,8 @@ def pattern_number(name: str) -> str:
     return digits or str(name)
 
 
-def load_trials(folder: Path | str, settings: dict, default_rest_length_mm: float) -> list[SimTrial]:
+def load_trials(folder: Path | str, settings: dict, default_rest_length_mm: float,
+                rejected: "set[str] | frozenset[str]" = frozenset()) -> list[SimTrial]:
     """All chapter-5 trials of the animal in ``folder``, in paradigm order then session order.
 
     ``settings`` is the config section ``simulation`` (keys ``fixed_frequencies_hz``,
@@ -78,6 +79,8 @@ def load_trials(folder: Path | str, settings: dict, default_rest_length_mm: floa
 
     def build(row, paradigm, label, freq, pattern):
         tid = str(row["trial_id"])
+        if tid in rejected:  # rejected by validation (listed there with the reason): not simulated
+            return None
         where = f"trial {tid!r}"
         trace = animal.trace(tid)
         stim = np.asarray(animal.stimulus_times(tid), float)
@@ -114,7 +117,7 @@ def load_trials(folder: Path | str, settings: dict, default_rest_length_mm: floa
         for _, row in animal.trials_of(protocol).iterrows():
             name = str(row["stim_pattern"])
             out.append(build(row, paradigm, f"pattern {pattern_number(name)}", float("nan"), name))
-    return out
+    return [t for t in out if t is not None]
 
 
 def has_physiological_data(folder: Path | str) -> bool:

@@ -9,6 +9,8 @@
 
 from __future__ import annotations
 
+import json
+
 import math
 import shutil
 from pathlib import Path
@@ -44,7 +46,17 @@ def settings(config: dict) -> dict[str, Any]:
     s.setdefault("counter_force_mN", float(proto["isotonic_counter_force_mN"]["value"]))
     s.setdefault("fixed_frequencies_hz", [float(f) for f in ch5["fixed_frequencies_hz"]["value"]])
     s.setdefault("default_rest_length_mm", ExtractionSettings.from_config(config["extraction"]).default_rest_length_mm)
+    # the validation verdicts (<animal>.status.json): trials they reject are not simulated (issue 11)
+    s.setdefault("validation_dir", str(Path(config.get("results_dir", "results")) / "validation"))
     return s
+
+
+def rejected_trials_of(folder: Path | str, s: dict) -> set[str]:
+    """Trials of the animal in ``folder`` that its validation rejected (none if not validated)."""
+    status = Path(s.get("validation_dir", "")) / f"{Path(folder).name}.status.json"
+    if not status.is_file():
+        return set()
+    return set(json.loads(status.read_text()).get("rejected_trials", []))
 
 
 def damping_of(s: dict) -> Damping:
@@ -106,7 +118,7 @@ def load_models_with_fallback(params_paths: dict[str, str], log=None) -> tuple[d
 
 
 def trials_of(folder: Path | str, s: dict) -> list[SimTrial]:
-    trials = load_trials(folder, s, s["default_rest_length_mm"])
+    trials = load_trials(folder, s, s["default_rest_length_mm"], rejected_trials_of(folder, s))
     if not trials:
         raise ValueError(f"{folder}: no chapter-5 trials (fixed-frequency trains at rest length or physiological "
                          "patterns) in the trial sheet")
