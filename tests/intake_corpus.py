@@ -443,6 +443,10 @@ def build_cases() -> list[Case]:
           "T02", "T02.ddf", "line", "not a number"),
         C("ddf_bad_first_line", "ddf", lambda f: to_ddf(f, fn=lambda ls: ls.__setitem__(0, "Hello")), "trial",
           "trace_read", "T02", "T02.ddf", "line 1", "not a DMC"),
+        C("ddf_too_many_rows", "ddf", lambda f: to_ddf(f), "trial", "trace_read", "T02", "T02.ddf", None,
+          "2000 samples, more than the limit of 1000", limits={"max_rows_per_trace": 1000},
+          rejected=("T02", "T03", "T04", "T05", "T06", "T07", "T08", "T09"),
+          note="row limit on a .ddf (limit 1000: every 2000-sample trace, .ddf or CSV, is rejected)"),
         C("ddf_binary", "ddf", lambda f: (to_ddf(f), (f / "traces/T02.ddf").write_bytes(os.urandom(3000))), "trial",
           None, "T02", "T02.ddf", None, None),
     ]

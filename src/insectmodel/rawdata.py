@@ -894,7 +894,11 @@ def read_trace(path: Path | str, limits: Limits = DEFAULT_LIMITS) -> Trace:
         if not path.exists() and not path.is_symlink():
             raise RawDataError(path, None, "trace file is missing")
         check_file(path, limits.max_file_bytes, "trace file")
-        return read_ddf(path).trace
+        trace = read_ddf(path).trace
+        if trace.n > limits.max_rows_per_trace:
+            raise RawDataError(path, None, f"{trace.n} samples, more than the limit of {limits.max_rows_per_trace} "
+                                           "(validation.limits.max_rows_per_trace)")
+        return trace
     if path.name.endswith(".csv") or path.name.endswith(".csv.gz"):
         return read_csv_trace(path, limits)
     raise RawDataError(path, None, f"unsupported trace file type; expected one of {', '.join(TRACE_SUFFIXES)}")
