@@ -90,8 +90,12 @@ def test_import_without_the_missing_fields_is_a_template_that_does_not_validate(
     assert text.count(FILL_IN) == 5
     v = validate_animal(tmp_path / "A")
     assert not v.valid
-    assert v.rows[0]["check"] == "folder" and "template field not filled in" in v.rows[0]["message"]
-    assert v.rows[0]["where"] == "key 'species'"
+    # every unfilled metadata field is its own finding, and the rest of the folder is still checked
+    template = [r for r in v.rows if r["check"] == "metadata" and "template field not filled in" in r["message"]]
+    assert sorted(r["where"] for r in template) == sorted(
+        f"key {k!r}" for k in ("species", "leg", "date", "experimenter", "rest_length_mm"))
+    assert sum("template field not filled in" in r["message"] and "counter_force_rel" in r["where"]
+               for r in v.rows) == n_qr
     # the metadata filled in, the trial sheet's template fields are still refused, naming line and column
     meta = yaml.safe_load(text)
     meta.update(species="Carausius morosus", leg="right middle", date="2010-05-04", experimenter="x",

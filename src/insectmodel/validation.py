@@ -313,7 +313,9 @@ def _ddf_problems(trace: rawdata.Trace, row: pd.Series, path: str, tol: float) -
                         f"protocol step {step['action']!r} has a negative wait of {step['wait_s']:g} s"))
     stim = trace.settings.get("stimulation")
     if stim is None:
-        if trace.settings.get("stimulation_error"):
+        # a physiological pattern is a series of stimulus steps in a DMC protocol (insectmodel import-ddf);
+        # its pulse times are checked against the stimulation channel like any pattern trial
+        if trace.settings.get("stimulation_error") and row["stim_kind"] != "pattern":
             out.append(("ddf_protocol", "protocol array", trace.settings["stimulation_error"]))
         return out
     line = next((s["line"] for s in trace.settings.get("protocol", []) if str(s["action"]).startswith("Stimulus")),
@@ -439,6 +441,11 @@ def _validate(folder: Path, s: ValidationSettings, result: ValidationResult) -> 
         tid = label[i] if i is not None else (p.trial_id or f"line {p.line}")
         result.add("error", "trial_sheet", str(sheet), p.where, p.problem, tid)
         result.reject(tid)
+    unfilled = [p for p in sheet_problems if p.problem.startswith("template field not filled in")]
+    if unfilled:  # an unfinished `insectmodel import-ddf` template: the folder is not ready, not one trial
+        result.add("error", "trial_sheet", str(sheet), "",
+                   f"{len(unfilled)} template field(s) not filled in (first: {unfilled[0].where}); "
+                   "fill in every FILL IN field that insectmodel import-ddf left")
     ok_ids = []
     referenced: set[str] = set()
     patterns_used: set[str] = set()
