@@ -433,10 +433,10 @@ def build_cases() -> list[Case]:
         C("ddf_nan", "ddf", lambda f: to_ddf(f, fn=set_ddf_cell(40, 2, "NaN")), "trial", None, "T02", "T02.ddf",
           "line ", "NaN", note="NaN in the data block: named by .ddf line and channel AI1"),
         C("ddf_sample_rate_tiny", "ddf", lambda f: to_ddf(f, fn=replace_ddf_line("Sample Frequency",
-          "Sample Frequency (Hz): 1e-300")), "trial", None, "T02", "T02.ddf", None, "Sample Frequency"),
+          "Sample Frequency (Hz): 1e-300")), "trial", None, "T02", "T02.ddf", "line 2", "sample frequency 1e-300 Hz is not plausible"),
         C("ddf_negative_wait", "ddf", lambda f: to_ddf(f, fn=lambda ls: ls.__setitem__(
           next(i for i, ln in enumerate(ls) if "\tStop\t" in ln), "-1.000000\tStop\t\t\t")), "trial", None,
-          "T02", "T02.ddf", "line", "negative"),
+          "T02", "T02.ddf", "line", "wait time must be a finite number >= 0 s, got '-1.000000'"),
         C("ddf_onset_disagrees", "ddf", lambda f: (to_ddf(f), sheet(f, "T02", stim_onset_s=0.2)), "trial", None,
           "T02", None, None, "0.2", note="trial sheet onset vs the .ddf protocol array"),
         C("ddf_not_a_number", "ddf", lambda f: to_ddf(f, fn=set_ddf_cell(10, 1, "abc")), "trial", "trace_read",

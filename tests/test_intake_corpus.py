@@ -140,10 +140,10 @@ def test_rejected_sheet_rows_are_left_out_of_read_animal(good_animal, tmp_path):
 def test_unexpected_reader_exception_becomes_a_finding(good_animal, tmp_path, monkeypatch):
     folder = make_case_folder(next(c for c in CASES if c.name == "ddf_good"), good_animal, tmp_path)
 
-    def boom(path, limits=None):
+    def boom(path, limits=None, lever=None):
         if str(path).endswith("T05.csv.gz"):
             raise KeyError("surprise")
-        return real(path, limits)
+        return real(path, limits, lever=lever)
 
     real = rawdata.read_trace
     monkeypatch.setattr(rawdata, "read_trace", boom)
