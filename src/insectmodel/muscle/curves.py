@@ -36,11 +36,11 @@ implemented here and the numerical evidence for them are in ``docs/errata.md`` (
 from __future__ import annotations
 
 from dataclasses import dataclass
-import math
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from insectmodel.muscle import formulas as _f
 from insectmodel.reference import item
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -109,7 +109,7 @@ class PassiveForce:
 
     def force(self, length_mm):
         """Passive force (mN) at absolute length ``length_mm`` (eq 3.1)."""
-        return _out(self.k1 * _UN_TO_MN * np.exp(self.k2 * np.asarray(length_mm, dtype=float)))  # eq 3.1
+        return _out(_f.passive_force(np.asarray(length_mm, dtype=float), self.k1 * _UN_TO_MN, self.k2))  # eq 3.1
 
     def stiffness(self, length_mm):
         """dF/dL in mN/mm."""
@@ -147,18 +147,15 @@ class SeriesElastic:
 
     def force(self, extension_mm):
         """Spring force (mN) at extension ``extension_mm`` (eq 3.2; 0 when slack)."""
-        x = np.maximum(np.asarray(extension_mm, dtype=float), 0.0)
-        return _out(self.k_mN_per_mm2 * x * x)  # eq 3.2 / 3.11
+        return _out(_f.se_force(np.asarray(extension_mm, dtype=float), self.k_mN_per_mm2))  # eq 3.2 / 3.11
 
     def extension(self, force_mN):
         """Extension (mm) that carries ``force_mN`` (eq 3.3 / 3.14: L_SE = m * sqrt(F)); 0 for F <= 0."""
-        f = np.maximum(np.asarray(force_mN, dtype=float), 0.0)
-        return _out(np.sqrt(f / self.k_mN_per_mm2))  # eq 3.3
+        return _out(_f.se_extension(np.asarray(force_mN, dtype=float), self.k_mN_per_mm2))  # eq 3.3
 
     def stiffness(self, extension_mm):
         """dF/dL_SE (mN/mm) = 2 k L_SE (0 when slack)."""
-        x = np.maximum(np.asarray(extension_mm, dtype=float), 0.0)
-        return _out(2.0 * self.k_mN_per_mm2 * x)
+        return _out(_f.se_stiffness(np.asarray(extension_mm, dtype=float), self.k_mN_per_mm2))
 
     def length_step(self, f1_mN, f2_mN):
         """Length change of the spring when its force goes from F1 to F2 (eq 3.6): m (sqrt F1 - sqrt F2).
@@ -193,7 +190,7 @@ class ForceActivation:
     def relative(self, act):
         """F / Fmax (eq 3.25 / 3.32)."""
         a = np.asarray(act, dtype=float)
-        return _out(np.exp(-np.exp(-self.A * (a - self.B))))  # eq 3.25
+        return _out(_f.force_activation(a, self.A, self.B))  # eq 3.25
 
     def force(self, act):
         """Isometric force in mN at rest length (eq 3.25)."""
@@ -235,13 +232,15 @@ class ForceLength:
     def frequency(self, act):
         """freq_act (1/mm), eq 3.28."""
         a = np.asarray(act, dtype=float)
-        return _out(FL_FREQ_OFFSET + 1.0 / (self.curv_hyp * (a + FL_ACTIVATION_OFFSET)) ** 2)  # eq 3.28
+        return _out(_f.fl_frequency(a, self.curv_hyp, FL_FREQ_OFFSET, FL_ACTIVATION_OFFSET))  # eq 3.28
 
     @staticmethod
     def amplitude_of_frequency(freq_act, clip: bool = True):
         """A_act of eq 3.27 (clipped to [0, 1] unless ``clip=False``)."""
-        amp = FL_AMPLITUDE_INTERCEPT - FL_AMPLITUDE_SLOPE * np.asarray(freq_act, dtype=float)  # eq 3.27
-        return _out(np.clip(amp, 0.0, 1.0) if clip else amp)
+        f = np.asarray(freq_act, dtype=float)
+        if clip:
+            return _out(_f.fl_amplitude(f, FL_AMPLITUDE_INTERCEPT, FL_AMPLITUDE_SLOPE))  # eq 3.27
+        return _out(_f.fl_amplitude_unclipped(f, FL_AMPLITUDE_INTERCEPT, FL_AMPLITUDE_SLOPE))
 
     def amplitude(self, act, clip: bool = True):
         """A_act (peak normalised force) at activation ``act`` (eqs 3.27-3.28)."""
@@ -257,20 +256,14 @@ class ForceLength:
         L = np.asarray(length_mm, dtype=float)
         f = np.asarray(freq_act, dtype=float)
         amp = ForceLength.amplitude_of_frequency(f) if amplitude is None else np.asarray(amplitude, float)
-        phase = f * (L - FL_ZERO_LENGTH_MM)  # = freq*L - (pi/2 + 2.7 freq) + pi/2, eq 3.29
-        inside = (phase < 0.0) & (phase > -2.0 * np.pi)
-        val = amp * (1.0 - np.cos(phase)) / 2.0  # eq 3.29: (1 + sin(phase - pi/2)) / 2
-        return _out(np.where(inside, val, 0.0))
+        return _out(_f.fl_shape(L, f, amp, FL_ZERO_LENGTH_MM))  # eq 3.29: (1 + sin(phase - pi/2)) / 2
 
     def relative(self, length_mm, act):
         """Normalised active isometric force F/Fmax at absolute length ``length_mm`` and activation ``act``."""
         if isinstance(length_mm, float) and isinstance(act, float):  # scalar fast path (simulator steps)
-            f = FL_FREQ_OFFSET + 1.0 / (self.curv_hyp * (act + FL_ACTIVATION_OFFSET)) ** 2  # eq 3.28
-            amp = min(max(FL_AMPLITUDE_INTERCEPT - FL_AMPLITUDE_SLOPE * f, 0.0), 1.0)  # eq 3.27
-            phase = f * (length_mm - FL_ZERO_LENGTH_MM)
-            if not -2.0 * math.pi < phase < 0.0:
-                return 0.0
-            return amp * (1.0 - math.cos(phase)) / 2.0  # eq 3.29
+            f = _f.fl_frequency(act, self.curv_hyp, FL_FREQ_OFFSET, FL_ACTIVATION_OFFSET)  # eq 3.28
+            amp = _f.fl_amplitude(f, FL_AMPLITUDE_INTERCEPT, FL_AMPLITUDE_SLOPE)  # eq 3.27
+            return float(_f.fl_shape(length_mm, f, amp, FL_ZERO_LENGTH_MM))  # eq 3.29
         return self.shape(length_mm, self.frequency(act))
 
 
@@ -310,34 +303,34 @@ class ForceVelocity:
     def vmax(self, act):
         """Maximum shortening velocity (mm/s) at activation ``act`` (eq 3.35, corrected)."""
         a = np.asarray(act, dtype=float)
-        return _out(self.vmax_inf * (1.0 - np.exp(-a / VMAX_ACTIVATION_CONSTANT)))  # eq 3.35
+        return _out(_f.vmax_of_activation(a, self.vmax_inf, VMAX_ACTIVATION_CONSTANT))  # eq 3.35
 
     @staticmethod
     def shortening(v, vmax, c_pos=C_POS):
         """Hill hyperbola eq 3.30 (v >= 0, mm/s): 1 at v = 0, 0 at v = vmax, -> -c_pos for v >> vmax."""
         v = np.asarray(v, dtype=float)
         vmax = np.maximum(np.asarray(vmax, dtype=float), 1e-300)
-        return _out(c_pos * (1.0 + c_pos) / (v / vmax + c_pos) - c_pos)  # eq 3.30
+        return _out(_f.fv_shortening(v, vmax, c_pos))  # eq 3.30
 
     @staticmethod
     def lengthening(v, v0, c_neg):
         """Lengthening hyperbola eq 3.33 normalised to 1 at v = 0 (v <= 0, mm/s); -> -c_neg for v -> -inf."""
         v = np.asarray(v, dtype=float)
-        return _out(c_neg * (1.0 + c_neg) / (v / v0 + c_neg) - c_neg)  # eq 3.33 (bracket, see errata)
+        return _out(_f.fv_lengthening(v, v0, c_neg))  # eq 3.33 (bracket, see errata)
 
     def relative(self, v, act):
         """Force-velocity factor at shortening velocity ``v`` (mm/s) and activation ``act``."""
         if isinstance(v, float) and isinstance(act, float):  # scalar fast path (simulator steps)
             if v >= 0.0:
-                vm = max(self.vmax_inf * (1.0 - math.exp(-act / VMAX_ACTIVATION_CONSTANT)), 1e-300)  # eq 3.35
-                return self.c_pos * (1.0 + self.c_pos) / (v / vm + self.c_pos) - self.c_pos  # eq 3.30
-            return self.c_neg * (1.0 + self.c_neg) / (v / self.v0 + self.c_neg) - self.c_neg  # eq 3.33
+                vm = max(float(_f.vmax_of_activation(act, self.vmax_inf, VMAX_ACTIVATION_CONSTANT)), 1e-300)  # eq 3.35
+                return float(_f.fv_shortening(v, vm, self.c_pos))  # eq 3.30
+            return float(_f.fv_lengthening(v, self.v0, self.c_neg))  # eq 3.33
         v = np.asarray(v, dtype=float)
         vm = np.maximum(np.asarray(self.vmax(act), dtype=float), 1e-300)
         vs = np.maximum(v, 0.0)
         vl = np.minimum(v, 0.0)
-        short = self.c_pos * (1.0 + self.c_pos) / (vs / vm + self.c_pos) - self.c_pos  # eq 3.30
-        length = self.c_neg * (1.0 + self.c_neg) / (vl / self.v0 + self.c_neg) - self.c_neg  # eq 3.33
+        short = _f.fv_shortening(vs, vm, self.c_pos)  # eq 3.30
+        length = _f.fv_lengthening(vl, self.v0, self.c_neg)  # eq 3.33
         return _out(np.where(v >= 0.0, short, length))
 
     def velocity(self, fv, act):
@@ -350,8 +343,9 @@ class ForceVelocity:
         vm = np.asarray(self.vmax(act), dtype=float)
         with np.errstate(divide="ignore", invalid="ignore"):
             u_short = self.c_pos * (1.0 + self.c_pos) / (f + self.c_pos) - self.c_pos  # eq 3.30 solved for v/vmax
-            u_long = self.c_neg * (1.0 + self.c_neg) / (f + self.c_neg) - self.c_neg  # eq 3.33 solved for v/v0
-            v = np.where(f <= 1.0, u_short * vm, u_long * self.v0)
+            c, w = _f.fv_lengthening_hyperbola(self.v0, self.c_neg)
+            u_long = c * (1.0 + c) / (f + c) - c  # eq 3.33 solved for v/w
+            v = np.where(f <= 1.0, u_short * vm, u_long * w)
         v = np.where(f <= -self.c_pos, np.inf, v)
         v = np.where(f >= -self.c_neg, -np.inf, v)
         return _out(v)

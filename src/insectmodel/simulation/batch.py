@@ -29,8 +29,9 @@ class BatchResult:
 
 def run_batch(trials: list[SimTrial], trial_index: np.ndarray, params: ModelParams, tau_s: np.ndarray,
               scaling: np.ndarray, damping: Damping, dt_s: float, align_pulses: bool = True,
-              keep_result: bool = False, score: bool = True) -> BatchResult:
-    """Simulate element i = (trials[trial_index[i]], params[i], tau_s[i], scaling[i])."""
+              keep_result: bool = False, score: bool = True, engine: str = "compiled") -> BatchResult:
+    """Simulate element i = (trials[trial_index[i]], params[i], tau_s[i], scaling[i]);
+    ``engine`` as in :func:`insectmodel.simulation.contraction.simulate`."""
     trial_index = np.asarray(trial_index, int)
     n = trial_index.size
     tau_s = np.broadcast_to(np.asarray(tau_s, float), (n,))
@@ -62,7 +63,7 @@ def run_batch(trials: list[SimTrial], trial_index: np.ndarray, params: ModelPara
     rest = np.array([trials[i].rest_length_mm for i in trial_index])
     iso = np.array([trials[i].isotonic for i in trial_index])
     fc = np.array([trials[i].counter_force_mN if trials[i].isotonic else 0.0 for i in trial_index])
-    res = simulate(params, damping, t, act, act_st, rest, iso, fc)
+    res = simulate(params, damping, t, act, act_st, rest, iso, fc, engine)
     sims = []
     err = np.empty(n)
     for e in range(n):

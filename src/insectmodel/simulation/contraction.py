@@ -30,6 +30,14 @@ Conditions
   ``L_rest - L_SE(F_counter)`` the muscle is held at rest length (isometric), otherwise the SE carries
   exactly the counter-force and the total length is ``L_CE + L_SE(F_counter) < L_rest``.
 Both start from the passive equilibrium at rest length (PE force = SE force, zero activation).
+
+Engines
+-------
+``engine="compiled"`` (the default, used by the whole pipeline) runs the integration loop in machine
+code (:mod:`.kernels`, numba); ``engine="numpy"`` runs the vectorised numpy loop
+(:meth:`Simulator._integrate`), the reference the compiled path is tested against
+(tests/test_simulation_compiled.py).  Both evaluate the same formulas
+(:mod:`insectmodel.muscle.formulas`) with the same stages and Newton rule.
 """
 
 from __future__ import annotations
@@ -45,6 +53,7 @@ GAMMA_SDIRK = 1.0 - 1.0 / np.sqrt(2.0)  # Alexander's L-stable SDIRK2
 MAX_NEWTON = 80
 BISECT_AFTER = 8
 NEWTON_TOL_MM = 1e-10
+ENGINES = ("compiled", "numpy")
 
 
 @dataclass
@@ -78,7 +87,11 @@ def passive_equilibrium(c: Curves, rest_length_mm: np.ndarray) -> np.ndarray:
 class Simulator:
     """Batched simulation of n elements (each with its own parameters, condition and activation)."""
 
-    def __init__(self, params: ModelParams, damping: Damping, rest_length_mm, isotonic, counter_force_mN):
+    def __init__(self, params: ModelParams, damping: Damping, rest_length_mm, isotonic, counter_force_mN,
+                 engine: str = "compiled"):
+        if engine not in ENGINES:
+            raise ValueError(f"unknown simulation engine {engine!r}; expected one of {ENGINES}")
+        self.engine = engine
         n = params.size
         self.p = params
         self.c = Curves(params)
@@ -153,10 +166,31 @@ class Simulator:
         v = np.zeros(n)
         g = GAMMA_SDIRK
         with np.errstate(all="ignore"):
-            self._integrate(t, act, act_stage, L, v, Lce)
+            if self.engine == "compiled":
+                self._integrate_compiled(t, act, act_stage, L, Lce)
+            else:
+                self._integrate(t, act, act_stage, L, v, Lce)
         lse = np.minimum(self.rest[:, None] - Lce, self.lse_counter[:, None])
         force = self.c.se_force(lse) if n == 1 else Curves(self.p).se_force(lse.T).T  # broadcast over rows
         return SimulationResult(t, force, Lce + lse - self.rest[:, None], Lce, t.size - 1)
+
+    def _integrate_compiled(self, t, act, act_stage, L, Lce):
+        from insectmodel.simulation import kernels  # imports numba: only where the compiled path runs
+
+        sm = StageModel(self.c, self.d, act[:, 0], self.rest, self.lse_counter)
+        f_stage = np.ascontiguousarray(np.stack(sm.activation_factors(np.ascontiguousarray(act_stage.T))))
+        f_end = np.ascontiguousarray(np.stack(sm.activation_factors(np.ascontiguousarray(act.T))))
+        p = self.p
+        n = p.size
+        arr = lambda x: np.ascontiguousarray(np.broadcast_to(np.asarray(x, float), (n,)))  # noqa: E731
+        failed, step = kernels.integrate(
+            np.ascontiguousarray(t, float), f_stage, f_end, np.ascontiguousarray(L, float), Lce,
+            arr(p.Fmax), arr(sm.k1), arr(p.k2), arr(sm.ks), arr(p.c_pos), arr(sm.c_l), arr(sm.cw_l), arr(sm.c1w_l),
+            arr(self.rest), arr(self.lse_counter), float(sm.ds), float(sm.dl), float(sm.L0),
+            float(GAMMA_SDIRK), MAX_NEWTON, BISECT_AFTER, NEWTON_TOL_MM)
+        if failed:
+            raise FloatingPointError(f"implicit stage did not converge in {MAX_NEWTON} Newton iterations "
+                                     f"(largest step {step:.3g} mm)")
 
     def _integrate(self, t, act, act_stage, L, v, Lce):
         g = GAMMA_SDIRK
@@ -199,12 +233,12 @@ def stage_times(t_s: np.ndarray) -> np.ndarray:
 
 
 def simulate(params: ModelParams, damping: Damping, t_s: np.ndarray, act: np.ndarray, act_stage: np.ndarray,
-             rest_length_mm, isotonic=False, counter_force_mN=0.0) -> SimulationResult:
+             rest_length_mm, isotonic=False, counter_force_mN=0.0, engine: str = "compiled") -> SimulationResult:
     """Simulate a batch on grid ``t_s``; activation at the grid points (n_el, n_t) and at the stage
-    times :func:`stage_times` (n_el, n_t - 1)."""
+    times :func:`stage_times` (n_el, n_t - 1); ``engine``: "compiled" (numba) or "numpy" (reference)."""
     act = np.atleast_2d(np.asarray(act, float))
     act_stage = np.atleast_2d(np.asarray(act_stage, float))
     if act.shape[0] != params.size:
         raise ValueError(f"activation has {act.shape[0]} rows but there are {params.size} parameter sets")
-    sim = Simulator(params, damping, rest_length_mm, isotonic, counter_force_mN)
+    sim = Simulator(params, damping, rest_length_mm, isotonic, counter_force_mN, engine)
     return sim.run(t_s, act, act_stage)

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from insectmodel.muscle import HillParameters, curves
+from insectmodel.muscle import formulas as _f
 
 # Table 4.1 parameters that make up the Hill model (F_max is handled separately, section 5.2.1.4)
 HILL_FIELDS = ("k1", "k2", "k3", "A", "B", "curv_hyp", "vmax_inf", "v0", "c_neg", "c_pos")
@@ -198,29 +199,28 @@ class StageModel:
         self.k1 = p.k1 * 1e-3  # uN -> mN (eq 3.1)
         self.ks = p.k3 * 1e3  # N/mm^2 -> mN/mm^2 (eq 3.11)
         self.L0 = curves.FL_ZERO_LENGTH_MM
-        self.two_ks = 2.0 * self.ks
         self.ds = d.lengthening_mN_s_per_mm * d.shortening_factor
         self.dl = d.lengthening_mN_s_per_mm
-        self.cw_l = p.c_neg * p.v0
-        self.c1w_l = p.c_neg * (1.0 + p.c_neg) * p.v0
+        self.c_l, w_l = _f.fv_lengthening_hyperbola(p.v0, p.c_neg)  # eq 3.33 as c (1 + c) / (v / w + c) - c
+        self.cw_l = self.c_l * w_l
+        self.c1w_l = self.c_l * (1.0 + self.c_l) * w_l
         self.any_isotonic = bool(np.any(np.isfinite(self.lse_c)))
         self.set_factors(self.activation_factors(act))
 
     def activation_factors(self, act) -> tuple[np.ndarray, ...]:
         """The activation-dependent factors for activations ``act`` of shape (n_el,) or (n_stages, n_el):
-        (freq_act, A_act / 2, A_act freq_act / 2, c_pos vmax, c_pos (1 + c_pos) vmax)."""
+        (freq_act, A_act, c_pos vmax, c_pos (1 + c_pos) vmax)."""
         p = self.p
         fl = self.c._length
         freq = fl.frequency(act)  # eq 3.28
         amp = fl.amplitude_of_frequency(freq)  # eq 3.27, limited to [0, 1]
         # vmax(0) = 0 (eq 3.35): keep it positive so the quadratic never degenerates (1e-9 mm/s)
         vm = np.maximum(self.c.vmax(act), 1e-9)
-        half_amp = 0.5 * amp
-        return freq, half_amp, half_amp * freq, p.c_pos * vm, p.c_pos * (1.0 + p.c_pos) * vm
+        return freq, amp, p.c_pos * vm, p.c_pos * (1.0 + p.c_pos) * vm
 
     def set_factors(self, factors) -> "StageModel":
         """Switch to another activation (a tuple from :meth:`activation_factors`, one row each)."""
-        self.freq, self.half_amp, self.half_amp_freq, self.cw_s, self.c1w_s = factors
+        self.freq, self.amp, self.cw_s, self.c1w_s = factors
         return self
 
     def velocity(self, L):
@@ -233,39 +233,28 @@ class StageModel:
         cancellation-free formula.  Call inside ``np.errstate(all="ignore")``.
         """
         p = self.p
-        phase = self.freq * (L - self.L0)  # eq 3.29
-        inside = (phase < 0.0) & (phase > -2.0 * np.pi)
-        # (the np.where selections below are skipped when every element is on one side: same values)
-        if inside.all():
-            fl = self.half_amp * (1.0 - np.cos(phase))  # eq 3.29
-            fl_L = self.half_amp_freq * np.sin(phase)
-        else:
-            fl = np.where(inside, self.half_amp * (1.0 - np.cos(phase)), 0.0)  # eq 3.29
-            fl_L = np.where(inside, self.half_amp_freq * np.sin(phase), 0.0)
+        fl = _f.fl_shape(L, self.freq, self.amp, self.L0)  # eq 3.29
+        fl_L = _f.fl_shape_slope(L, self.freq, self.amp, self.L0)
         P = p.Fmax * fl
-        pf = self.k1 * np.exp(p.k2 * L)  # eq 3.1
+        pf = _f.passive_force(L, self.k1, p.k2)  # eq 3.1
         x = self.rest - L
         if self.any_isotonic:
             held = x < self.lse_c  # at rest length (isometric part of the servo)
             lse = np.maximum(np.minimum(x, self.lse_c), 0.0)
-            kse = np.where(held, self.two_ks * lse, 0.0)
+            kse = np.where(held, _f.se_stiffness(lse, self.ks), 0.0)
         else:
             lse = np.maximum(x, 0.0)
-            kse = self.two_ks * lse
-        T = self.ks * lse * lse - pf  # eq 3.11 minus the PE force
+            kse = _f.se_stiffness(lse, self.ks)
+        T = _f.se_force(lse, self.ks) - pf  # eq 3.11 minus the PE force
         lengthening = T > P
         if lengthening.any():
-            c = np.where(lengthening, p.c_neg, p.c_pos)
+            c = np.where(lengthening, self.c_l, p.c_pos)
             cw = np.where(lengthening, self.cw_l, self.cw_s)  # c * w
             c1w = np.where(lengthening, self.c1w_l, self.c1w_s)  # c (1 + c) w
             dd = np.where(lengthening, self.dl, self.ds)
         else:  # all shortening (or isometric)
             c, cw, c1w, dd = p.c_pos, self.cw_s, self.c1w_s, self.ds
-        beta = c * P + dd * cw + T
-        gamma = cw * (P - T)
-        sq = np.sqrt(beta * beta + 4.0 * dd * gamma)
-        q = -0.5 * (beta + np.copysign(sq, beta))
-        v = np.where((beta > 0) != lengthening, -gamma / q, q / dd)
+        v = _f.hyperbola_balance_velocity(P, T, c, cw, dd, lengthening)  # eq 5.6 on the branch
         den = v + cw
         tq = c1w / den
         dF_dv = -P * tq / den - dd  # slope of eq 5.6 + damping (< 0)

@@ -1,0 +1,55 @@
+"""Compiled (numba) versions of the curve formulas, and the disk-cache rule of the compiled kernels.
+
+numba is the standard just-in-time compiler for numerical Python.  Every kernel is compiled with
+``cache=True``: the machine code is written next to the source (``__pycache__``) and reused by later
+processes, so compilation is paid once per machine (``benchmarks/bench_reproduction.py --compile``
+reports it).  numba's cache checks only the source file of the cached function itself, not the files
+of the functions it calls (and it never reuses code whose closure holds a compiled function).  The
+kernels are therefore defined inside a factory and refer to :data:`FORMULAS_HASH` (a hash of
+:mod:`insectmodel.muscle.formulas`) as a closure variable, which numba hashes into the cache key, and
+to each other through module globals: a changed formula recompiles every kernel that inlines it.
+
+This module imports numba; the library imports it only where a compiled kernel runs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+from types import ModuleType
+
+from numba import njit
+
+from insectmodel.muscle import formulas as _f
+
+
+def source_hash(*modules: ModuleType) -> str:
+    """sha256 over the source files of ``modules`` (content, not time stamps)."""
+    h = hashlib.sha256()
+    for m in modules:
+        h.update(Path(m.__file__).read_bytes())
+    return h.hexdigest()
+
+
+FORMULAS_HASH = source_hash(_f)
+
+
+def _jit(fn):
+    return njit(cache=True, error_model="numpy")(fn)
+
+
+# the formulas of chapter 3, compiled (same source as the numpy paths use)
+passive_force = _jit(_f.passive_force)
+se_force = _jit(_f.se_force)
+se_stiffness = _jit(_f.se_stiffness)
+se_extension = _jit(_f.se_extension)
+force_activation = _jit(_f.force_activation)
+fl_frequency = _jit(_f.fl_frequency)
+fl_amplitude = _jit(_f.fl_amplitude)
+fl_shape = _jit(_f.fl_shape)
+fl_shape_slope = _jit(_f.fl_shape_slope)
+vmax_of_activation = _jit(_f.vmax_of_activation)
+fv_shortening = _jit(_f.fv_shortening)
+fv_lengthening = _jit(_f.fv_lengthening)
+fv_lengthening_hyperbola = _jit(_f.fv_lengthening_hyperbola)
+hyperbola_balance_velocity = _jit(_f.hyperbola_balance_velocity)
