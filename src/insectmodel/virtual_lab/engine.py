@@ -14,6 +14,10 @@ Lever modes per lane (see :mod:`.lever`): ``length`` (position follows a command
 (length control, then force clamp at the counter force between release and clamp end, then length
 control holding the reached position and returning to rest length), ``isotonic`` (force clamp for
 the whole trial with the rest-length stop).
+
+Engines: ``engine="compiled"`` (default) runs the loop in machine code (:mod:`.kernels`, numba), lane
+by lane; ``engine="numpy"`` is the vectorised loop below, the reference the compiled one is tested
+against (tests/test_virtual_lab_compiled.py).  Both evaluate :mod:`insectmodel.muscle.formulas`.
 """
 
 from __future__ import annotations
@@ -100,9 +104,17 @@ def resting_state(muscle: VirtualMuscle, x0: np.ndarray, force_extra: np.ndarray
     return State(l_ce, x0, np.zeros(n), np.zeros(n), np.zeros((n, nb)))
 
 
+ENGINES = ("compiled", "numpy")
+
+
 def simulate(muscle: VirtualMuscle, lever: LeverSettings, t: np.ndarray, lanes: list[Lane],
-             state0: State) -> Result:
-    """Integrate all lanes over the grid ``t`` from ``state0`` (state at t[0])."""
+             state0: State, engine: str = "compiled") -> Result:
+    """Integrate all lanes over the grid ``t`` from ``state0`` (state at t[0]);
+    ``engine``: "compiled" (numba) or "numpy" (the reference loop)."""
+    if engine == "compiled":
+        return _simulate_compiled(muscle, lever, t, lanes, state0)
+    if engine != "numpy":
+        raise ValueError(f"unknown virtual-lab engine {engine!r}; expected one of {ENGINES}")
     t = np.asarray(t, float)
     nt, nl = t.size, len(lanes)
     L0 = muscle.rest
@@ -286,3 +298,69 @@ def simulate(muscle: VirtualMuscle, lever: LeverSettings, t: np.ndarray, lanes: 
         log.warning("virtual lab engine: Newton did not converge in %d of %d lane-steps (non-smooth stop contact); "
                     "the last iterate was used", unconverged, nl * (nt - 1))
     return Result(t, out_x, out_f, out_l, s, unconverged)
+
+
+def _bdf2_coefficients(t: np.ndarray):
+    """Per step n >= 1: om = h_n / h_{n-1} and the variable-step BDF2 coefficients c1, c2, cb of
+    :func:`simulate`, computed with the numpy scalar arithmetic of the reference loop (``x ** 2`` of a
+    numpy scalar is libm's pow(), which can differ from x * x in the last bit; np.power with an array
+    exponent calls the same pow())."""
+    h = np.diff(t)
+    om = np.ones(t.size)
+    if h.size > 1:
+        om[1:h.size] = h[1:] / h[:-1]
+    two = np.full(om.size, 2.0)
+    c1 = np.power(1 + om, two) / (1 + 2 * om)
+    c2 = np.power(om, two) / (1 + 2 * om)
+    cb = (1 + om) / (1 + 2 * om)
+    return om, c1, c2, cb
+
+
+def _simulate_compiled(muscle: VirtualMuscle, lever: LeverSettings, t: np.ndarray, lanes: list[Lane],
+                       state0: State) -> Result:
+    """:func:`simulate` with the per-step loop in machine code (:mod:`.kernels`); same result."""
+    from . import kernels  # imports numba: only where the compiled path runs
+
+    t = np.ascontiguousarray(t, float)
+    nt, nl = t.size, len(lanes)
+    c = muscle.curves
+    hill = muscle.animal.hill
+    AF = np.vstack([ln.act_fast for ln in lanes])
+    AS = np.vstack([ln.act_slow for ln in lanes])
+    # activation-dependent factors on the whole grid (elementwise: the same values as per step)
+    FRF, AMF = (np.ascontiguousarray(a) for a in muscle.fl_parameters(AF))
+    FRS, AMS = (np.ascontiguousarray(a) for a in muscle.fl_parameters(AS))
+    VMF = np.ascontiguousarray(muscle.vmax(AF))
+    VMS = np.ascontiguousarray(muscle.vmax(AS))
+    from insectmodel.muscle.curves import FL_ZERO_LENGTH_MM, _UN_TO_MN
+
+    out_x = np.empty((nl, nt))
+    out_f = np.empty((nl, nt))
+    out_l = np.empty((nl, nt))
+    s = state0.copy()
+    fin = np.empty((4, nl))
+    unconverged = 0
+    OM, C1, C2, CB = _bdf2_coefficients(t)
+    gb = np.ascontiguousarray(muscle.g_branch, float)
+    tb = np.ascontiguousarray(muscle.tau_branch, float)
+    for j, ln in enumerate(lanes):
+        q = np.ascontiguousarray(s.q[j], float).copy()
+        *end, unc = kernels.lane(
+            t, float(muscle.rest), float(c.series.k_mN_per_mm2), float(hill.k1 * _UN_TO_MN), float(hill.k2),
+            float(muscle.g_inf), gb, tb, float(muscle.Fmax), float(muscle.fl_rest_full), float(FL_ZERO_LENGTH_MM),
+            float(c.velocity.c_pos), float(c.velocity.v0), float(c.velocity.c_neg), float(muscle.damping),
+            float(muscle.slow_fraction), _H_L, _MAX_NEWTON, OM, C1, C2, CB, float(ln.fatigue), ln.mode == "release",
+            ln.mode == "isotonic", float(ln.t_release), float(ln.t_clamp_end), float(ln.counter_force_mN),
+            float(ln.t_return), float(ln.return_speed), float(ln.x_max), FRF[j], AMF[j], FRS[j], AMS[j], VMF[j],
+            VMS[j], np.ascontiguousarray(ln.x_cmd, float), np.ascontiguousarray(ln.xd_cmd, float),
+            float(lever.mass_kg), float(lever.damping_mN_s_per_mm), float(lever.stop_stiffness_mN_per_mm),
+            float(lever.stop_damping_mN_s_per_mm), float(lever.motor_time_constant_s),
+            float(s.l_ce[j]), float(s.x[j]), float(s.w[j]), float(s.u[j]), q, out_x[j], out_f[j], out_l[j])
+        fin[:, j] = end
+        s.q[j] = q
+        unconverged += unc
+    final = State(fin[0].copy(), fin[1].copy(), fin[2].copy(), fin[3].copy(), s.q)
+    if unconverged:
+        log.warning("virtual lab engine: Newton did not converge in %d of %d lane-steps (non-smooth stop contact); "
+                    "the last iterate was used", unconverged, nl * (nt - 1))
+    return Result(t, out_x, out_f, out_l, final, unconverged)

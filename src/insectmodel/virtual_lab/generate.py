@@ -126,7 +126,8 @@ def _servo_on(t_target: np.ndarray, knots, bandwidth: float, t_end: float) -> tu
     return np.interp(t_target, fine, x), np.interp(t_target, fine, v)
 
 
-def simulate_passive(plan: TrialPlan, vm: VirtualMuscle, lever: LeverSettings) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def simulate_passive(plan: TrialPlan, vm: VirtualMuscle, lever: LeverSettings,
+                     engine: str = "compiled") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The long passive-stretch trial on a variable grid; returns (t_out, x_true, F_true) at the sample rate."""
     T = plan.duration_s
     kt = plan.length_knots[0]
@@ -138,7 +139,7 @@ def simulate_passive(plan: TrialPlan, vm: VirtualMuscle, lever: LeverSettings) -
     x_cmd, xd_cmd = _servo_on(grid, plan.length_knots, lever.length_servo_hz, T)
     af, as_ = population_activations(grid, plan.pulses, vm.animal.activation)
     lane = Lane(af, as_, x_cmd, xd_cmd, fatigue=1.0)
-    res = simulate(vm, lever, grid, [lane], resting_state(vm, np.zeros(1)))
+    res = simulate(vm, lever, grid, [lane], resting_state(vm, np.zeros(1)), engine)
     n_out = int(round(T * plan.sample_rate_hz)) + 1
     t_out = np.arange(n_out) / plan.sample_rate_hz
     x_out, _ = _servo_on(t_out, plan.length_knots, lever.length_servo_hz, T)
@@ -146,7 +147,8 @@ def simulate_passive(plan: TrialPlan, vm: VirtualMuscle, lever: LeverSettings) -
     return t_out, x_out, f_out
 
 
-def precondition(vm: VirtualMuscle, lever: LeverSettings, offsets: np.ndarray, speed: float, hold: float):
+def precondition(vm: VirtualMuscle, lever: LeverSettings, offsets: np.ndarray, speed: float, hold: float,
+                 engine: str = "compiled"):
     """State of muscles moved from rest length to ``offsets`` at ``speed`` and held ``hold`` s (passive)."""
     offsets = np.asarray(offsets, float)
     t_ramp = float(np.max(np.abs(offsets))) / speed
@@ -158,7 +160,7 @@ def precondition(vm: VirtualMuscle, lever: LeverSettings, offsets: np.ndarray, s
         x, xd = _servo_on(grid, knots, lever.length_servo_hz, T)
         z = np.zeros_like(grid)
         lanes.append(Lane(z, z, x, xd))
-    res = simulate(vm, lever, grid, lanes, resting_state(vm, np.zeros(offsets.size)))
+    res = simulate(vm, lever, grid, lanes, resting_state(vm, np.zeros(offsets.size)), engine)
     return res.final
 
 
@@ -172,7 +174,7 @@ def fatigue_factors(plans: list[TrialPlan], session_fatigue: float) -> dict[str,
 
 
 def simulate_batch(plans: list[TrialPlan], vm: VirtualMuscle, lever: LeverSettings, settings: Mapping[str, Any],
-                   fatigue: Mapping[str, float], substeps: int) -> dict[str, SimulatedTrial]:
+                   fatigue: Mapping[str, float], substeps: int, engine: str = "compiled") -> dict[str, SimulatedTrial]:
     """Trials with one sample rate, integrated together in lock-step on a common grid."""
     if not plans:
         return {}
@@ -211,10 +213,10 @@ def simulate_batch(plans: list[TrialPlan], vm: VirtualMuscle, lever: LeverSettin
     pre = np.array([p.precondition_offset_mm != 0.0 for p in plans])
     if pre.any():
         speed = float(min(item("experiment_protocol")["passive_ramp_speed_mm_s"]["range"]))
-        st = precondition(vm, lever, x0[pre], speed, float(ss["precondition_hold_s"]))
+        st = precondition(vm, lever, x0[pre], speed, float(ss["precondition_hold_s"]), engine)
         for name in ("l_ce", "x", "q"):
             getattr(state, name)[pre] = getattr(st, name)
-    res = simulate(vm, lever, t, lanes, state)
+    res = simulate(vm, lever, t, lanes, state, engine)
     out = {}
     for i, p in enumerate(plans):
         m = int(round(p.duration_s * fs)) + 1
@@ -229,8 +231,10 @@ def simulate_batch(plans: list[TrialPlan], vm: VirtualMuscle, lever: LeverSettin
 
 def simulate_session(va: VirtualAnimal, seed: int, noise: bool = True, settings: Mapping[str, Any] | None = None,
                      physiological: bool | None = None, trial_filter: Iterable[str] | None = None,
-                     substeps: Mapping[str, int] | None = None) -> tuple[list[TrialPlan], dict[str, SimulatedTrial]]:
-    """Simulate and record the session; ``trial_filter`` = protocols to keep (all if None)."""
+                     substeps: Mapping[str, int] | None = None,
+                     engine: str = "compiled") -> tuple[list[TrialPlan], dict[str, SimulatedTrial]]:
+    """Simulate and record the session; ``trial_filter`` = protocols to keep (all if None); ``engine``:
+    the integrator (:func:`insectmodel.virtual_lab.engine.simulate`)."""
     settings = settings or load_settings()
     if physiological is None:
         physiological = default_physiological(va.animal_id)
@@ -256,7 +260,7 @@ def simulate_session(va: VirtualAnimal, seed: int, noise: bool = True, settings:
     sims: dict[str, SimulatedTrial] = {}
     for p in wanted:
         if p.protocol == "passive_stretch":
-            t, x, f = simulate_passive(p, vm, lever)
+            t, x, f = simulate_passive(p, vm, lever, engine)
             # slow fluctuation of the passive tension (a property of the preparation, so also in the
             # noise-free recording): scatter of the quasi-steady read-outs (docs/virtual-lab.md)
             pf = settings["muscle"]["passive_fluctuation"]
@@ -265,7 +269,7 @@ def simulate_session(va: VirtualAnimal, seed: int, noise: bool = True, settings:
             sims[p.trial_id] = SimulatedTrial(p, t, x, f)
     batch1 = [p for p in plans if p.protocol not in ("passive_stretch", "quick_release")
               and (p in wanted or p in ref)]
-    sims.update(simulate_batch(batch1, vm, lever, settings, fat, int(sub["contraction"])))
+    sims.update(simulate_batch(batch1, vm, lever, settings, fat, int(sub["contraction"]), engine))
     for s in sims.values():
         s.recorded = record(s.t, s.length_mm, s.force_mN, s.plan.pulses, s.plan.stim_pulse_width_ms * 1e-3,
                             sensors, rng_for(s.plan))
@@ -278,7 +282,7 @@ def simulate_session(va: VirtualAnimal, seed: int, noise: bool = True, settings:
             t_read = r.plan.stim_onset_s + float(qs["release_after_onset_s"])
             w = (r.recorded["time_s"] >= t_read - 0.01) & (r.recorded["time_s"] < t_read)
             p.counter_force_mN = round(float(p.counter_force_rel * np.mean(r.recorded["force_mN"][w])), 2)
-        qsims = simulate_batch(qr, vm, lever, settings, fat, int(sub["quick_release"]))
+        qsims = simulate_batch(qr, vm, lever, settings, fat, int(sub["quick_release"]), engine)
         for s in qsims.values():
             s.recorded = record(s.t, s.length_mm, s.force_mN, s.plan.pulses, s.plan.stim_pulse_width_ms * 1e-3,
                                 sensors, rng_for(s.plan))
@@ -343,7 +347,7 @@ def _as_animal(params, seed: int, settings, animal_id: str | None) -> VirtualAni
 def generate_animal(params, seed: int, out_dir: str | Path, noise: bool = True,
                     settings: Mapping[str, Any] | None = None, animal_id: str | None = None,
                     physiological: bool | None = None, protocols: Iterable[str] | None = None,
-                    substeps: Mapping[str, int] | None = None) -> VirtualAnimal:
+                    substeps: Mapping[str, int] | None = None, engine: str = "compiled") -> VirtualAnimal:
     """Simulate one animal's session and write ``out_dir`` (its folder name should be the animal id).
 
     ``params``: a :class:`VirtualAnimal`, :class:`HillParameters` (+ draws from ``seed``), a mapping
@@ -355,7 +359,7 @@ def generate_animal(params, seed: int, out_dir: str | Path, noise: bool = True,
     va = _as_animal(params, seed, settings, animal_id or out_dir.name)
     if va.animal_id != out_dir.name:
         raise ValueError(f"generate_animal: the folder name {out_dir.name!r} must equal the animal id {va.animal_id!r}")
-    plans, sims = simulate_session(va, seed, noise, settings, physiological, protocols, substeps)
+    plans, sims = simulate_session(va, seed, noise, settings, physiological, protocols, substeps, engine)
     write_animal_folder(va, seed, out_dir, plans, sims, settings, noise)
     return va
 
