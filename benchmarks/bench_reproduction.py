@@ -1,0 +1,237 @@
+"""Benchmark of the full reproduction and of the workflow's scaling with the number of animals (issue 16).
+
+Run (from a checkout; ``--tree`` picks the code to measure, default: this checkout):
+
+    .venv/bin/python benchmarks/bench_reproduction.py full    [--tree PATH] [--cores 2]
+    .venv/bin/python benchmarks/bench_reproduction.py scaling [--tree PATH] [--n 10 30 100]
+
+``full``: copies the tracked files of ``--tree`` (``git ls-files``: no results/, logs/, .snakemake/)
+into a temporary folder and runs ``snakemake --cores N`` there from scratch.  Prints the wall time,
+the total CPU time (user + sys) of the Snakemake process itself and of its jobs, and the CPU per
+stage (rule file).  Before that it compiles the numba kernels into an empty cache folder and reports
+that cost separately ("compile"); the run then uses the warm cache (numba's ``cache=True``, paid once
+per machine).  Per-process CPU is recorded by a ``sitecustomize`` hook (on ``PYTHONPATH``) that
+writes each Python process's own and children's rusage at exit; jobs are attributed to a stage by
+their script name (``workflow/scripts/<name>.py`` -> the ``.smk`` file that names it).
+
+``scaling``: builds N synthetic animals (copies of animal A's folder under new ids, traces linked, not
+copied) in the copy's raw_data/ and times a dry run (``snakemake -n``: DAG building and job
+selection, no job runs): CPU seconds, planned jobs, and both per animal.
+
+CPU seconds are robust to other load on the machine, wall time is not: report the machine's load.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+import textwrap
+import time
+from collections import defaultdict
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parents[1]
+
+HOOK = textwrap.dedent('''
+    import atexit, json, os, resource, sys, time
+    _log = os.environ.get("BENCH_CPU_LOG")
+    if _log:
+        def _write():
+            s = resource.getrusage(resource.RUSAGE_SELF)
+            c = resource.getrusage(resource.RUSAGE_CHILDREN)
+            rec = {"pid": os.getpid(), "ppid": os.getppid(), "argv": sys.argv[:3],
+                   "self_cpu": s.ru_utime + s.ru_stime, "children_cpu": c.ru_utime + c.ru_stime}
+            with open(_log, "a") as fh:
+                fh.write(json.dumps(rec) + "\\n")
+        atexit.register(_write)
+''')
+
+
+def copy_tree(tree: Path, dest: Path) -> Path:
+    files = subprocess.run(["git", "ls-files", "-z"], cwd=tree, capture_output=True, check=True).stdout.split(b"\0")
+    for f in files:
+        if not f:
+            continue
+        src = tree / f.decode()
+        if src.is_file():
+            out = dest / f.decode()
+            out.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, out)
+    return dest
+
+
+def env_for(work: Path, cpu_log: Path, hook_dir: Path, numba_cache: Path) -> dict:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(hook_dir), str(work / "src")])
+    env["BENCH_CPU_LOG"] = str(cpu_log)
+    env["NUMBA_CACHE_DIR"] = str(numba_cache)
+    env.setdefault("MPLBACKEND", "Agg")
+    return env
+
+
+def children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def stage_of_scripts(work: Path) -> dict[str, str]:
+    out = {}
+    for smk in sorted((work / "workflow" / "rules").glob("*.smk")):
+        for name in re.findall(r'scripts/([A-Za-z0-9_]+)\.py', smk.read_text()):
+            out.setdefault(name, smk.stem)
+    return out
+
+
+COMPILE = textwrap.dedent('''
+    import time, resource
+    t0 = time.process_time()
+    try:
+        from insectmodel.simulation import kernels as k1  # noqa: F401
+        from insectmodel.virtual_lab import kernels as k2  # noqa: F401
+    except ImportError:
+        print("no compiled kernels in this tree"); raise SystemExit(0)
+    import numpy as np, yaml
+    from insectmodel.muscle import HillParameters
+    from insectmodel.simulation import pipeline
+    from insectmodel.simulation.batch import run_batch
+    from insectmodel.simulation.model import ModelParams
+    from insectmodel.virtual_lab.generate import make_animal, simulate_session
+    from insectmodel.virtual_lab.settings import load_settings
+    t_imp = time.process_time() - t0
+    s = pipeline.settings(yaml.safe_load(open("config/config.yaml")))
+    trials = pipeline.trials_of("raw_data/A", s)[:1]
+    t1 = time.process_time()
+    run_batch(trials, [0], ModelParams.from_hill(HillParameters.from_table_4_1("A")), 0.04, 6.0,
+              pipeline.damping_of(s), 1e-2)
+    t2 = time.process_time()
+    st = load_settings()
+    simulate_session(make_animal("A", 101, st), 101, noise=False, settings=st, trial_filter=["isometric_twitch"])
+    t3 = time.process_time()
+    print(f"compile: chapter-5 kernels {t2 - t1:.1f} CPU-s, virtual-lab kernels {t3 - t2:.1f} CPU-s "
+          f"(imports {t_imp:.1f} CPU-s); a process with a warm cache loads them in well under a second")
+''')
+
+
+def full(tree: Path, cores: int, keep: bool) -> None:
+    tmp = Path(tempfile.mkdtemp(prefix="bench_repro_"))
+    work = copy_tree(tree, tmp / "work")
+    hook = tmp / "hook"
+    hook.mkdir()
+    (hook / "sitecustomize.py").write_text(HOOK)
+    cache = tmp / "numba_cache"
+    cache.mkdir()
+    print(f"tree {tree} ({subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], cwd=tree, capture_output=True, text=True).stdout.strip()}), "
+          f"copy {work}, cores {cores}, load average {os.getloadavg()[0]:.1f}")
+    env = env_for(work, tmp / "compile.jsonl", hook, cache)
+    c0 = children_cpu()
+    subprocess.run([sys.executable, "-c", COMPILE], cwd=work, env=env, check=True)
+    print(f"compile step total {children_cpu() - c0:.1f} CPU-s (not part of the run below)")
+    cpu_log = tmp / "cpu.jsonl"
+    env = env_for(work, cpu_log, hook, cache)
+    snakemake = str(Path(sys.executable).with_name("snakemake"))
+    c0 = children_cpu()
+    t0 = time.perf_counter()
+    r = subprocess.run([snakemake, "--cores", str(cores), "--quiet", "all"], cwd=work, env=env,
+                       capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    total = children_cpu() - c0
+    if r.returncode:
+        print(r.stdout[-3000:], r.stderr[-3000:])
+        raise SystemExit(f"snakemake failed (rc {r.returncode}); copy kept at {work}")
+    recs = [json.loads(x) for x in cpu_log.read_text().splitlines()]
+    main = [x for x in recs if x["ppid"] == os.getpid()]  # the Snakemake process (our direct child)
+    smk_self = max((x["self_cpu"] for x in main), default=float("nan"))
+    stages = stage_of_scripts(work)
+    per_stage = defaultdict(float)
+    per_stage_n = defaultdict(int)
+    for x in recs:
+        if x in main:
+            continue
+        m = re.search(r"tmp[^.]*\.([A-Za-z0-9_]+)\.py$", x["argv"][0]) if x["argv"] else None
+        name = m.group(1) if m else None
+        st = stages.get(name, f"other ({os.path.basename(x['argv'][0]) if x['argv'] else '?'})")
+        per_stage[st] += x["self_cpu"] + x["children_cpu"]
+        per_stage_n[st] += 1
+    jobs = total - smk_self
+    print(f"wall {wall:.1f} s; total CPU {total:.1f} s = Snakemake process {smk_self:.1f} s + jobs {jobs:.1f} s "
+          f"({sum(per_stage_n.values())} job processes)")
+    print("per-stage CPU (s, job processes):")
+    for st in sorted(per_stage, key=per_stage.get, reverse=True):
+        print(f"  {st:32s} {per_stage[st]:8.1f}  ({per_stage_n[st]})")
+    attributed = sum(per_stage.values())
+    print(f"  {'(not attributed)':32s} {jobs - attributed:8.1f}")
+    if not keep:
+        shutil.rmtree(tmp, ignore_errors=True)
+    else:
+        print(f"kept {tmp}")
+
+
+def make_animals(raw: Path, template: Path, n: int) -> list[str]:
+    """Replace the animals in ``raw`` by N synthetic ones: ``template``'s folder under new ids (files linked)."""
+    for d in list(raw.iterdir()):
+        if d.is_symlink() or d.is_file():
+            continue
+        shutil.rmtree(d)
+    ids = []
+    for i in range(n):
+        aid = f"S{i:03d}"
+        dst = raw / aid
+        dst.mkdir()
+        for p in template.iterdir():
+            if p.name == "metadata.yaml":
+                (dst / p.name).write_text(re.sub(r"^animal_id:.*$", f"animal_id: {aid}", p.read_text(), flags=re.M))
+            else:
+                (dst / p.name).symlink_to(p.resolve())
+        ids.append(aid)
+    return ids
+
+
+def scaling(tree: Path, ns: list[int]) -> None:
+    tmp = Path(tempfile.mkdtemp(prefix="bench_scale_"))
+    work = copy_tree(tree, tmp / "work")
+    keep_raw = tmp / "raw_template"
+    shutil.copytree(work / "raw_data", keep_raw)
+    snakemake = str(Path(sys.executable).with_name("snakemake"))
+    print(f"tree {tree}, load average {os.getloadavg()[0]:.1f}")
+    print(f"{'N':>5s} {'dry-run CPU s':>14s} {'wall s':>8s} {'jobs':>7s} {'CPU ms/animal':>14s} {'jobs/animal':>12s}")
+    for n in ns:
+        make_animals(work / "raw_data", keep_raw / "A", n)
+        shutil.rmtree(work / ".snakemake", ignore_errors=True)
+        env = dict(os.environ, PYTHONPATH=str(work / "src"))
+        c0 = children_cpu()
+        t0 = time.perf_counter()
+        r = subprocess.run([snakemake, "-n", "--cores", "1", "all"], cwd=work, env=env, capture_output=True, text=True)
+        wall = time.perf_counter() - t0
+        cpu = children_cpu() - c0
+        if r.returncode:
+            print(r.stdout[-2000:], r.stderr[-2000:])
+            raise SystemExit(f"dry run failed for N={n}")
+        m = re.search(r"^total\s+(\d+)", r.stdout + r.stderr, flags=re.M)
+        jobs = int(m.group(1)) if m else -1
+        print(f"{n:5d} {cpu:14.1f} {wall:8.1f} {jobs:7d} {1e3 * cpu / n:14.0f} {jobs / n:12.2f}")
+    shutil.rmtree(tmp, ignore_errors=True)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("mode", choices=("full", "scaling"))
+    ap.add_argument("--tree", default=str(HERE), help="checkout whose code is measured (default: this one)")
+    ap.add_argument("--cores", type=int, default=2)
+    ap.add_argument("--n", type=int, nargs="+", default=[10, 30, 100])
+    ap.add_argument("--keep", action="store_true", help="keep the temporary copy")
+    a = ap.parse_args()
+    if a.mode == "full":
+        full(Path(a.tree).resolve(), a.cores, a.keep)
+    else:
+        scaling(Path(a.tree).resolve(), a.n)
+
+
+if __name__ == "__main__":
+    main()
