@@ -42,6 +42,9 @@ rule virtual_lab_ideal_animal:
         settings=VL["settings"],
         # the generator's code: a changed virtual muscle re-makes the ideal recordings
         code=sorted(str(p) for p in Path(workflow.basedir, "src", "insectmodel", "virtual_lab").glob("*.py")),
+        # the curve formulas and their compiled versions (used by the virtual muscle and its kernels)
+        formulas=[str(Path(workflow.basedir, "src", "insectmodel", "muscle", "formulas.py")),
+                  str(Path(workflow.basedir, "src", "insectmodel", "jit.py"))],
     output:
         directory(RESULTS / "virtual_lab" / "ideal" / "{animal}"),
     log:
