@@ -172,8 +172,7 @@ def ce_velocity(c: Curves, d: Damping, L, act, target_mN):
         v_pos = np.where(b > 0, 2.0 * C / (b + disc), (disc - b) / (2.0 * ds))
         # lengthening (v < 0, T > P): P (cn (1+cn) / (v/v0 + cn) - cn) - dl v = T, times (v + cn v0):
         #   dl v^2 + (cn (P + dl v0) + T) v - cn v0 (P - T) = 0, the negative root
-        cn = p.c_neg
-        v0 = p.v0
+        cn, v0 = _f.fv_lengthening_hyperbola(p.v0, p.c_neg)  # eq 3.33's hyperbola (c, w)
         b2 = cn * (P + dl * v0) + T
         C2 = cn * v0 * (P - T)
         disc2 = np.sqrt(np.maximum(b2 * b2 + 4.0 * dl * C2, 0.0))
