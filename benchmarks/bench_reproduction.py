@@ -14,8 +14,8 @@ per machine).  Per-process CPU is recorded by a ``sitecustomize`` hook (on ``PYT
 writes each Python process's own and children's rusage at exit; jobs are attributed to a stage by
 their script name (``workflow/scripts/<name>.py`` -> the ``.smk`` file that names it).
 
-``scaling``: builds N synthetic animals (copies of animal A's folder under new ids, traces linked, not
-copied) in the copy's raw_data/ and times a dry run (``snakemake -n``: DAG building and job
+``scaling``: N animals in the copy's raw_data/ (the committed ones plus synthetic copies of animal A's
+folder under new ids, traces linked, not copied) and times a dry run (``snakemake -n``: DAG building and job
 selection, no job runs): CPU seconds, planned jobs, and both per animal.
 
 CPU seconds are robust to other load on the machine, wall time is not: report the machine's load.
@@ -173,14 +173,14 @@ def full(tree: Path, cores: int, keep: bool) -> None:
         print(f"kept {tmp}")
 
 
-def make_animals(raw: Path, template: Path, n: int) -> list[str]:
-    """Replace the animals in ``raw`` by N synthetic ones: ``template``'s folder under new ids (files linked)."""
+def make_animals(raw: Path, template: Path, committed: list[str], n: int) -> list[str]:
+    """``raw`` holds the committed animals plus N - len(committed) synthetic ones: ``template``'s folder
+    under new ids (files linked, metadata rewritten)."""
     for d in list(raw.iterdir()):
-        if d.is_symlink() or d.is_file():
-            continue
-        shutil.rmtree(d)
+        if d.is_dir() and d.name not in committed:
+            shutil.rmtree(d)
     ids = []
-    for i in range(n):
+    for i in range(max(n - len(committed), 0)):
         aid = f"S{i:03d}"
         dst = raw / aid
         dst.mkdir()
@@ -198,11 +198,12 @@ def scaling(tree: Path, ns: list[int]) -> None:
     work = copy_tree(tree, tmp / "work")
     keep_raw = tmp / "raw_template"
     shutil.copytree(work / "raw_data", keep_raw)
+    committed = sorted(d.name for d in (work / "raw_data").iterdir() if d.is_dir())
     snakemake = str(Path(sys.executable).with_name("snakemake"))
     print(f"tree {tree}, load average {os.getloadavg()[0]:.1f}")
     print(f"{'N':>5s} {'dry-run CPU s':>14s} {'wall s':>8s} {'jobs':>7s} {'CPU ms/animal':>14s} {'jobs/animal':>12s}")
     for n in ns:
-        make_animals(work / "raw_data", keep_raw / "A", n)
+        make_animals(work / "raw_data", keep_raw / "A", committed, n)
         shutil.rmtree(work / ".snakemake", ignore_errors=True)
         env = dict(os.environ, PYTHONPATH=str(work / "src"))
         c0 = children_cpu()

@@ -60,15 +60,15 @@ def _models_job(args):
     pipeline.run_models(animal, folder, params, paradigms, points, cfg, out)
 
 
-def stage(raw: Path, results: Path, cfg: dict, animals: list[str], processes: int = 2) -> None:
+def stage(raw: Path, results: Path, cfg: dict, animals: list[str], processes: int = 2, out: Path | None = None) -> None:
     """The whole chapter-5 stage (activation, models, summary) for ``animals`` in a process pool,
-    into a temporary folder: wall time and CPU time (all processes)."""
+    into a temporary folder (or ``out``, kept): wall time and CPU time (all processes)."""
     import multiprocessing as mp
     import resource
     import tempfile
 
     with tempfile.TemporaryDirectory() as tmp:
-        tmp = Path(tmp)
+        tmp = Path(out) if out is not None else Path(tmp)
         params = {a: str(results / "fits" / a / "parameters.tsv") for a in animals}
         par = {a: str(tmp / a / "activation_paradigms.tsv") for a in animals}
         trials = {a: str(tmp / a / "activation_trials.tsv") for a in animals}
@@ -133,6 +133,7 @@ def main() -> None:
     ap.add_argument("--raw", default="raw_data")
     ap.add_argument("--fits", default="results/fits")
     ap.add_argument("--config", default="config/config.yaml")
+    ap.add_argument("--out", default=None, help="--stage: keep the stage's outputs in this folder")
     a = ap.parse_args()
     cfg = yaml.safe_load(open(a.config))
     if a.snakemake:
@@ -143,7 +144,7 @@ def main() -> None:
 
         raw = Path(a.raw)
         animals = [p.name for p in sorted(raw.iterdir()) if p.is_dir() and has_physiological_data(p)]
-        stage(raw, Path(a.fits).parent, cfg, animals)
+        stage(raw, Path(a.fits).parent, cfg, animals, out=a.out)
         return
     s = pipeline.settings(cfg)
     params_path = Path(a.fits) / a.animal / "parameters.tsv"
