@@ -21,8 +21,22 @@ COMMAND_MODULES = [
 ]
 
 
+def version() -> str:
+    """The installed distribution's version (pyproject.toml), else the package's ``__version__``."""
+    from importlib.metadata import PackageNotFoundError
+    from importlib.metadata import version as _dist_version
+
+    try:
+        return _dist_version("insectmodel")
+    except PackageNotFoundError:  # running from a source tree that is not installed
+        from insectmodel import __version__
+
+        return __version__
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="insectmodel", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"insectmodel {version()}")
     sub = parser.add_subparsers(dest="command", required=True)
     for name in COMMAND_MODULES:
         importlib.import_module(name).add_subcommands(sub)
