@@ -12,14 +12,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from insectmodel.extraction.animal import Extraction  # noqa: E402
+from insectmodel.plotting import save_figure  # noqa: E402
 
 
 def save(fig, path: Path | str) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=72, metadata={"Software": None})
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=72)  # PNG + SVG twin
 
 
 def _grid(n: int, w: float = 3.2, h: float = 2.4):

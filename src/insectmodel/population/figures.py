@@ -18,6 +18,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from insectmodel.fitting.points import used  # noqa: E402
+from insectmodel.plotting import save_figure  # noqa: E402
 from insectmodel.muscle.curves import (  # noqa: E402
     FULL_ACTIVATION_FREQUENCY_HZ,
     REST_LENGTH_MM,
@@ -35,11 +36,7 @@ L_PLOT = np.linspace(WORKING_RANGE_MM[0] - 0.05, WORKING_RANGE_MM[1] + 0.05, 200
 
 
 def _save(fig, path) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=80, metadata={"Software": None})
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=80)  # PNG + SVG twin
 
 
 def _partial(p: Mapping[str, float]):

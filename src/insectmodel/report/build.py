@@ -174,9 +174,21 @@ def _images_of(item: Item, results_dir: Path) -> list[Path]:
         if folder.is_dir():
             variants = sorted(p for p in folder.glob(f"{item.key}_*") if p.suffix in IMAGE_SUFFIXES)
             found += [p for p in variants if p not in found]
-    # an SVG twin of a PNG is not shown twice
-    pngs = {p.with_suffix("") for p in found if p.suffix == ".png"}
-    return [p for p in found if not (p.suffix == ".svg" and p.with_suffix("") in pngs)]
+    return _without_svg_twins(found)
+
+
+def _without_svg_twins(paths: list[Path]) -> list[Path]:
+    """An SVG twin of a PNG (insectmodel.plotting.save_figure) is not shown twice: the PNG links it."""
+    pngs = {p.with_suffix("") for p in paths if p.suffix == ".png"}
+    return [p for p in paths if not (p.suffix == ".svg" and p.with_suffix("") in pngs)]
+
+
+def _svg_link(png: Path, dest_dir: Path, assets_rel: str, name: str | None = None) -> str:
+    """Copy the SVG twin of a shown PNG beside its copy and return its link ("" if there is none)."""
+    svg = png.with_suffix(".svg")
+    if png.suffix != ".png" or not svg.is_file():
+        return ""
+    return f"{assets_rel}/{_copy(svg, dest_dir, None if name is None else Path(name).with_suffix('.svg').name)}"
 
 
 def _reference_frame(item: Item) -> tuple[pd.DataFrame | None, str]:
@@ -210,6 +222,7 @@ def item_view(item: Item, results_dir: Path, assets_dir: Path, assets_rel: str, 
         "reason": "" if present else registry.missing_reason(item, has_producer),
         "images": [f"{assets_rel}/{_copy(p, assets_dir)}" for p in images],
         "image_names": [p.name for p in images],
+        "image_svgs": [_svg_link(p, assets_dir, assets_rel) for p in images],
         "tables": [], "reference": None, "reference_source": ref_source, "reference_note": "",
     }
     if ref_df is not None:
@@ -240,12 +253,13 @@ def _other_outputs(results_dir: Path, assets_dir: Path, assets_rel: str) -> dict
     figures, tables = [], []
     fig_dir, tab_dir = results_dir / "figures", results_dir / "tables"
     if fig_dir.is_dir():
-        for p in sorted(fig_dir.iterdir()):
+        for p in _without_svg_twins(sorted(fig_dir.iterdir())):
             rel = f"figures/{p.name}"
             if p.suffix not in IMAGE_SUFFIXES or rel in claimed or any(p.stem.startswith(k + "_") or p.stem == k
                                                                          for k in keys):
                 continue
-            figures.append({"name": p.name, "src": f"{assets_rel}/{_copy(p, assets_dir)}"})
+            figures.append({"name": p.name, "src": f"{assets_rel}/{_copy(p, assets_dir)}",
+                            "svg": _svg_link(p, assets_dir, assets_rel)})
     if tab_dir.is_dir():
         for p in sorted(tab_dir.glob("*.tsv")):
             if f"tables/{p.name}" in claimed:
@@ -366,10 +380,11 @@ def build_animal_page(animal: str, raw_dir: Path | str, results_dir: Path | str,
         td = Path(traces_dir)
         sub = assets_dir / "raw"
         order = {name: i for i, name in enumerate(rawdata.PROTOCOLS)}  # session order of the protocols
-        for p in sorted(td.iterdir(), key=lambda q: (order.get(q.stem, len(order)), q.name)):
+        for p in _without_svg_twins(sorted(td.iterdir(), key=lambda q: (order.get(q.stem, len(order)), q.name))):
             if p.suffix in IMAGE_SUFFIXES:
                 traces["images"].append({"name": p.stem.replace("_", " "),
-                                         "src": f"{assets_rel}/raw/{_copy(p, sub)}"})
+                                         "src": f"{assets_rel}/raw/{_copy(p, sub)}",
+                                         "svg": _svg_link(p, sub, f"{assets_rel}/raw")})
         bad = td / "unreadable.tsv"
         if bad.is_file():
             df = compare.read_table(bad)
@@ -383,13 +398,14 @@ def build_animal_page(animal: str, raw_dir: Path | str, results_dir: Path | str,
             base = results_dir / folder
             if not base.is_dir():
                 continue
-            for p in sorted(base.rglob("*")):
+            for p in _without_svg_twins(sorted(base.rglob("*"))):
                 if not p.is_file():
                     continue
                 rel = p.relative_to(base).as_posix()
                 if p.suffix in IMAGE_SUFFIXES:
                     name = f"{sec.key}__{rel.replace('/', '__')}"
-                    entry["figures"].append({"name": rel, "src": f"{assets_rel}/{_copy(p, assets_dir, name)}"})
+                    entry["figures"].append({"name": rel, "src": f"{assets_rel}/{_copy(p, assets_dir, name)}",
+                                             "svg": _svg_link(p, assets_dir, assets_rel, name)})
                 elif p.suffix == ".tsv" and p.stat().st_size > MAX_TABLE_BYTES:
                     entry["tables"].append({"name": rel, "table": None, "error": "",
                                             "note": f"{p.stat().st_size / 1e6:.1f} MB, not shown: results/{folder}/{rel}"})

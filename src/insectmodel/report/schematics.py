@@ -22,17 +22,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Ellipse, FancyArrowPatch, FancyBboxPatch, Rectangle  # noqa: E402
 
-PNG_META = {"Software": None}
+from insectmodel.plotting import save_figure  # noqa: E402
+
 DARK = "0.25"
 LIGHT = "0.85"
 
 
 def _save(fig: plt.Figure, path: Path | str) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110, metadata=PNG_META)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=110)  # PNG + SVG twin
 
 
 def _arrow(ax, p0, p1, *, dashed=False, color="k", lw=1.3, style="-|>", rad=0.0):

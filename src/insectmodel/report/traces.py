@@ -17,8 +17,8 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from insectmodel import rawdata  # noqa: E402
+from insectmodel.plotting import save_figure  # noqa: E402
 
-PNG_META = {"Software": None}
 MAX_POINTS = 4000  # per trace in a plot (stride decimation keeps the figure light)
 
 
@@ -84,8 +84,7 @@ def plot_animal_traces(folder: Path | str, out_dir: Path | str) -> list[Path]:
                          fontsize=10)
             fig.tight_layout()
             path = out_dir / f"{protocol}.png"
-            fig.savefig(path, dpi=90, metadata=PNG_META)
-            plt.close(fig)
+            save_figure(fig, path, dpi=90)  # PNG + SVG twin
             figures.append(path)
     pd.DataFrame(problems, columns=["trial_id", "file", "problem"]).to_csv(
         out_dir / "unreadable.tsv", sep="\t", index=False, lineterminator="\n")

@@ -11,6 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from insectmodel.plotting import save_figure  # noqa: E402
 from insectmodel.simulation.configurations import CONFIGURATIONS, LABELS  # noqa: E402
 
 REC = dict(color="0.6", lw=1.2, label="recorded")
@@ -24,10 +25,7 @@ def _layout(fig, top=0.9, bottom=0.1, left=0.07, right=0.98, wspace=0.3, hspace=
 
 
 def _save(fig, path) -> None:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=100, metadata={"Software": None})
-    plt.close(fig)
+    save_figure(fig, path, dpi=100)  # PNG + SVG twin
 
 
 def _ylabel(channel: str) -> str:

@@ -307,6 +307,7 @@ def run_summary(nrmsd_paths: list[str], activation_paths: list[str], traces_path
             if key in out:
                 Path(out[key]).parent.mkdir(parents=True, exist_ok=True)
                 shutil.copyfile(Path(sim_dir) / ref_muscle / f"{key}.png", out[key])
+                shutil.copyfile(Path(sim_dir) / ref_muscle / f"{key}.svg", Path(out[key]).with_suffix(".svg"))  # vector twin
     if log:
         log.info("mean-performance muscle %s; reference muscle for Figs 5.8-5.10: %s", mean_muscle, ref_muscle)
     return {"table_5_1": t51, "configurations": conf, "leave_one_out": loo, "ttests": tt}

@@ -10,6 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from insectmodel.plotting import save_figure  # noqa: E402
 from insectmodel.stepping.muscles import MUSCLE_LONG, MUSCLE_NAMES  # noqa: E402
 
 FIGURE_OF_CONDITION = {
@@ -29,9 +30,7 @@ FIG_MUSCLES = ("pro", "ret", "lev", "dep", "flx", "ext")
 
 
 def save_png(fig, path: str | Path):
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110, metadata={"Software": None})
-    plt.close(fig)
+    save_figure(fig, path, dpi=110)  # PNG + SVG twin
 
 
 def kinematics_figure(run: pd.DataFrame, condition: str, t_start: float, t_end: float):

@@ -15,15 +15,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from insectmodel import rawdata  # noqa: E402
+from insectmodel.plotting import save_figure  # noqa: E402
 
-PNG_META = {"Software": None}
 
 
 def _save(fig, path: Path) -> None:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110, metadata=PNG_META)
-    plt.close(fig)
+    save_figure(fig, path, dpi=110)  # PNG + SVG twin
 
 
 def _two_panel(title: str):
