@@ -39,6 +39,7 @@ stepping:
   conditions: [middle_sideways, middle_forward, front_forward, hind_forward]
   duration_s: 30.0                   # simulated time of each run after settling
   timestep_s: 0.0005                 # see docs/stepping.md (halving it: stepping_summary.tsv)
+  quarter_dt_check: false            # true: also run every condition at dt/4 (convergence beyond dt/2; 4x the cost)
   control_interval_s: 0.0005         # controller update period (whole multiple of timestep_s)
   record_interval_s: 0.005           # sampling of the run tables
   figure_window_s: [10.0, 15.0]      # time window of Figs 2.2-2.5

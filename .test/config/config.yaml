@@ -46,6 +46,7 @@ stepping:
   conditions: [middle_sideways]      # .test: all four
   duration_s: 3.0                    # .test: 30.0
   timestep_s: 0.0005                 # see docs/stepping.md (halving it: stepping_summary.tsv)
+  quarter_dt_check: true             # .test: false (here on, so that the whole DAG is checked)
   control_interval_s: 0.0005         # controller update period (whole multiple of timestep_s)
   record_interval_s: 0.005           # sampling of the run tables
   figure_window_s: [1.0, 3.0]        # .test: [10.0, 15.0]

@@ -78,10 +78,14 @@ def all_targets(wildcards):
 
 
 def _fig_outputs(keys, chapter):
-    """report()-flagged figure outputs results/figures/<key>.png with caption workflow/report/<key>.rst."""
+    """report()-flagged figure outputs results/figures/<key>.png with caption workflow/report/<key>.rst,
+    and their SVG twins <key>_svg (insectmodel.plotting.save_figure writes both)."""
     return {
-        k: report(str(RESULTS / "figures" / f"{k}.png"), caption=f"../report/{k}.rst", category=f"Chapter {chapter}")
-        for k in keys
+        **{
+            k: report(str(RESULTS / "figures" / f"{k}.png"), caption=f"../report/{k}.rst", category=f"Chapter {chapter}")
+            for k in keys
+        },
+        **{f"{k}_svg": str(RESULTS / "figures" / f"{k}.svg") for k in keys},
     }
 
 

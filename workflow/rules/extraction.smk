@@ -13,8 +13,11 @@ rule extract_animal:
         fatigue=RESULTS / "extraction" / "{animal}" / "fatigue.tsv",
         summary=RESULTS / "extraction" / "{animal}" / "summary.json",
         plots=[str(RESULTS / "extraction" / "{animal}" / f"{p}.png") for p in EXTRACTION_PLOTS],
+        vector=[str(RESULTS / "extraction" / "{animal}" / f"{p}.svg") for p in EXTRACTION_PLOTS],
     log:
         "logs/extraction/{animal}.log",
+    benchmark:
+        "logs/benchmark/extract_animal/{animal}.tsv"
     params:
         folder=lambda wc: str(RAW / wc.animal),
         outdir=lambda wc: str(RESULTS / "extraction" / wc.animal),

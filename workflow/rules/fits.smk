@@ -13,6 +13,8 @@ rule fit_animal:
         intermediate=RESULTS / "fits" / "{animal}" / "intermediate.tsv",
     log:
         "logs/fits/{animal}.log",
+    benchmark:
+        "logs/benchmark/fit_animal/{animal}.tsv"
     params:
         outdir=lambda wc: str(RESULTS / "fits" / wc.animal),
     conda:

@@ -22,6 +22,8 @@ rule population_tables:
         animals=RESULTS / "tables" / "population_animals.tsv",
     log:
         "logs/population/tables.log",
+    benchmark:
+        "logs/benchmark/population_tables.tsv"
     params:
         all_animals=ANIMALS,
     conda:
@@ -39,6 +41,8 @@ rule chapter_3_figures:
         **_fig_outputs(FIGS_3, 3),
     log:
         "logs/population/chapter_3_figures.log",
+    benchmark:
+        "logs/benchmark/chapter_3_figures.tsv"
     params:
         animal=EXAMPLE_ANIMAL,
     conda:
@@ -55,6 +59,8 @@ rule chapter_4_figures:
         **_fig_outputs(FIGS_4, 4),
     log:
         "logs/population/chapter_4_figures.log",
+    benchmark:
+        "logs/benchmark/chapter_4_figures.tsv"
     params:
         example=EXAMPLE_ANIMAL,
     conda:
@@ -84,6 +90,8 @@ rule ideal_fit_animal:
         quality=RESULTS / "ideal" / "{animal}" / "quality.tsv",
     log:
         "logs/population/ideal_fit_{animal}.log",
+    benchmark:
+        "logs/benchmark/ideal_fit_animal/{animal}.tsv"
     params:
         outdir=lambda wc: str(RESULTS / "ideal" / wc.animal),
     conda:
@@ -104,6 +112,8 @@ rule recovery_table:
         spearman=RESULTS / "tables" / "spearman_recovery.tsv",
     log:
         "logs/population/recovery.log",
+    benchmark:
+        "logs/benchmark/recovery_table.tsv"
     conda:
         ENV
     script:

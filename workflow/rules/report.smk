@@ -18,8 +18,11 @@ rule report_schematics:
             )
             for key in REPORT_SCHEMATICS
         },
+        **{f"{key}_svg": str(RESULTS / "figures" / f"{key}.svg") for key in REPORT_SCHEMATICS},
     log:
         "logs/report/schematics.log",
+    benchmark:
+        "logs/benchmark/report_schematics.tsv"
     conda:
         ENV
     script:
@@ -33,6 +36,8 @@ rule report_animal_traces:
         directory(RESULTS / "report" / "{animal}" / "raw_traces"),
     log:
         "logs/report/{animal}_traces.log",
+    benchmark:
+        "logs/benchmark/report_animal_traces/{animal}.tsv"
     params:
         folder=lambda wc: str(RAW / wc.animal),
     conda:
@@ -50,6 +55,8 @@ rule report_animal_page:
         assets=directory(REPORTS / "animals" / "{animal}_files"),
     log:
         "logs/report/{animal}_page.log",
+    benchmark:
+        "logs/benchmark/report_animal_page/{animal}.tsv"
     params:
         raw=lambda wc: str(RAW),
         results=lambda wc: str(RESULTS),
@@ -69,6 +76,8 @@ rule report_index:
         assets=directory(REPORTS / "assets"),
     log:
         "logs/report/index.log",
+    benchmark:
+        "logs/benchmark/report_index.tsv"
     params:
         raw=lambda wc: str(RAW),
         results=lambda wc: str(RESULTS),

@@ -8,6 +8,15 @@ from insectmodel.report.schematics import SCHEMATICS as REPORT_SCHEMATICS
 REPORT_RULES = ("report_schematics", "report_animal_traces", "report_animal_page", "report_index")
 # Stages whose outputs the pages wait for (config report.wait_for_stages; default: all of them).
 REPORT_WAIT_FOR = config.get("report", {}).get("wait_for_stages", "all")
+# report.tolerances is keyed by registry item: a misspelt item would silently get the default bound
+_REPORT_UNKNOWN_TOLERANCES = sorted(
+    set(config.get("report", {}).get("tolerances", {})) - set(report_registry.BY_KEY) - {"default"}
+)
+if _REPORT_UNKNOWN_TOLERANCES:
+    raise ValueError(
+        f"config report.tolerances: unknown item(s) {_REPORT_UNKNOWN_TOLERANCES}; the keys are 'default' and "
+        "the item keys of src/insectmodel/report/registry.py (e.g. table_4_1, fig_5_6)"
+    )
 
 
 def _report_waits_for(stage):

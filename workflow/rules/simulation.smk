@@ -25,6 +25,8 @@ rule simulation_activation:
         paradigms=SIM / "{animal}" / "activation_paradigms.tsv",
     log:
         "logs/simulation/{animal}_activation.log",
+    benchmark:
+        "logs/benchmark/simulation_activation/{animal}.tsv"
     params:
         folder=lambda wc: str(RAW / wc.animal),
         animals=simulation_animals,
@@ -42,8 +44,11 @@ rule simulation_models:
         points=RESULTS / "extraction" / "{animal}" / "points.tsv",
     output:
         **{k: str(SIM / "{animal}" / v) for k, v in SIM_ANIMAL_FILES.items()},
+        **{f"{k}_svg": str(SIM / "{animal}" / v[:-4]) + ".svg" for k, v in SIM_ANIMAL_FILES.items() if v.endswith(".png")},
     log:
         "logs/simulation/{animal}_models.log",
+    benchmark:
+        "logs/benchmark/simulation_models/{animal}.tsv"
     params:
         folder=lambda wc: str(RAW / wc.animal),
         animals=simulation_animals,
@@ -77,8 +82,11 @@ rule simulation_summary:
            if k in ("table_5_1", "configurations", "leave_one_out") else str(v) for k, v in SIM_SUMMARY.items()},
         **{k: report(str(v), caption=f"../report/simulation_{k}.rst", category="Chapter 5")
            for k, v in SIM_SUMMARY_FIGS.items()},
+        **{f"{k}_svg": str(v.with_suffix(".svg")) for k, v in SIM_SUMMARY_FIGS.items()},
     log:
         "logs/simulation/summary.log",
+    benchmark:
+        "logs/benchmark/simulation_summary.tsv"
     params:
         animals=simulation_animals,
         sim_dir=str(SIM),

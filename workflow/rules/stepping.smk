@@ -7,6 +7,11 @@ STEP_CONDITIONS = list(STEP["conditions"])
 STEP_FIG = {"middle_sideways": "fig_2_2", "middle_forward": "fig_2_3", "front_forward": "fig_2_4", "hind_forward": "fig_2_5"}
 STEP_TABLE = {"middle_sideways": "table_2_6", "middle_forward": "table_2_8", "front_forward": "table_2_10", "hind_forward": "table_2_12"}
 STEP_DIR = RESULTS / "stepping"
+# stepping.model overrides keys of src/insectmodel/data/stepping_model.yaml, which the config schema cannot
+# list: checked here, so that a misspelt key is an error naming it before any job starts
+from insectmodel.stepping.body import model_params as _stepping_model_params
+
+_stepping_model_params(STEP["model"])
 
 
 wildcard_constraints:
@@ -20,6 +25,8 @@ rule stepping_run:
         info=STEP_DIR / "{condition}" / "run_info.json",
     log:
         "logs/stepping/{condition}_run.log",
+    benchmark:
+        "logs/benchmark/stepping_run/{condition}.tsv"
     params:
         section=STEP,
         dt_divisor=1,
@@ -35,6 +42,8 @@ rule stepping_run_half_dt:
         info=STEP_DIR / "{condition}" / "half_dt_run_info.json",
     log:
         "logs/stepping/{condition}_run_half_dt.log",
+    benchmark:
+        "logs/benchmark/stepping_run_half_dt/{condition}.tsv"
     params:
         section=STEP,
         dt_divisor=2,
@@ -50,6 +59,8 @@ rule stepping_run_quarter_dt:
         info=STEP_DIR / "{condition}" / "quarter_dt_run_info.json",
     log:
         "logs/stepping/{condition}_run_quarter_dt.log",
+    benchmark:
+        "logs/benchmark/stepping_run_quarter_dt/{condition}.tsv"
     params:
         section=STEP,
         dt_divisor=4,
@@ -73,10 +84,13 @@ rule stepping_figure:
             category="Chapter 2",
             subcategory="Stepping kinematics",
         ),
+        svg=RESULTS / "figures" / "{fig}.svg",
     wildcard_constraints:
         fig="fig_2_[2-5]",
     log:
         "logs/stepping/{fig}.log",
+    benchmark:
+        "logs/benchmark/stepping_figure/{fig}.tsv"
     params:
         section=STEP,
         condition=lambda wc: STEP_COND_OF_FIG[wc.fig],
@@ -96,6 +110,8 @@ rule stepping_state_table:
         table="table_2_(6|8|10|12)",
     log:
         "logs/stepping/{table}.log",
+    benchmark:
+        "logs/benchmark/stepping_state_table/{table}.tsv"
     params:
         condition=lambda wc: STEP_COND_OF_TABLE[wc.table],
     conda:
@@ -110,6 +126,8 @@ rule stepping_table_2_1:
                subcategory="Body model"),
     log:
         "logs/stepping/table_2_1.log",
+    benchmark:
+        "logs/benchmark/stepping_table_2_1.tsv"
     params:
         section=STEP,
     conda:
@@ -122,12 +140,19 @@ rule stepping_summary:
     input:
         transitions=expand(STEP_DIR / "{condition}" / "transitions.tsv", condition=STEP_CONDITIONS),
         half_dt=expand(STEP_DIR / "{condition}" / "half_dt_transitions.tsv", condition=STEP_CONDITIONS),
-        quarter_dt=expand(STEP_DIR / "{condition}" / "quarter_dt_transitions.tsv", condition=STEP_CONDITIONS),
+        # the dt/4 convergence runs cost 4x the production runs: opt-in (stepping.quarter_dt_check, issue 16)
+        quarter_dt=(
+            expand(STEP_DIR / "{condition}" / "quarter_dt_transitions.tsv", condition=STEP_CONDITIONS)
+            if STEP.get("quarter_dt_check", False)
+            else []
+        ),
     output:
         report(RESULTS / "tables" / "stepping_summary.tsv", caption="../report/stepping_summary.rst",
                category="Chapter 2", subcategory="Stepping summary"),
     log:
         "logs/stepping/summary.log",
+    benchmark:
+        "logs/benchmark/stepping_summary.tsv"
     params:
         section=STEP,
         conditions=STEP_CONDITIONS,
@@ -144,8 +169,11 @@ rule stepping_robustness:
         tolerance=RESULTS / "tables" / "stepping_robustness_tolerance.tsv",
         figure=report(RESULTS / "figures" / "stepping_robustness.png", caption="../report/stepping_robustness.rst",
                       category="Chapter 2", subcategory="Robustness"),
+        figure_svg=RESULTS / "figures" / "stepping_robustness.svg",
     log:
         "logs/stepping/robustness.log",
+    benchmark:
+        "logs/benchmark/stepping_robustness.tsv"
     params:
         section=STEP,
     conda:
@@ -160,6 +188,8 @@ rule stepping_video:
                subcategory="Videos"),
     log:
         "logs/stepping/{condition}_video.log",
+    benchmark:
+        "logs/benchmark/stepping_video/{condition}.tsv"
     params:
         section=STEP,
     conda:

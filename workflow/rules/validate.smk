@@ -9,6 +9,8 @@ checkpoint validate_animal:
         status=RESULTS / "validation" / "{animal}.status.json",
     log:
         "logs/validate/{animal}.log",
+    benchmark:
+        "logs/benchmark/validate_animal/{animal}.tsv"
     params:
         folder=lambda wc: str(RAW / wc.animal),
     conda:
@@ -24,6 +26,8 @@ rule validation_summary:
         RESULTS / "validation" / "summary.tsv",
     log:
         "logs/validate/summary.log",
+    benchmark:
+        "logs/benchmark/validation_summary.tsv"
     conda:
         ENV
     script:

@@ -2,11 +2,23 @@
 # regenerations of the synthetic animals for the fits stage's recovery check.
 # The committed raw_data/A..J are made with `insectmodel virtual-lab --regenerate` (not a rule:
 # raw data are inputs of the workflow, not outputs).
+import hashlib
+from importlib.util import find_spec
+
 from insectmodel.rawdata import PROTOCOLS as VL_PROTOCOLS
 
 VL = config["virtual_lab"]
 VL_REVIEW_ANIMAL = VL["review_animal"]
 VL_FIGS = ("fig_3_1", "fig_3_2", "fig_3_8", "fig_3_10", "fig_3_13")
+# Digest of the generator's code (the modules that the jobs import), not the files as inputs: input paths
+# outside the run directory differ once a finished run is moved or run with --directory elsewhere, and
+# made a copied run re-make every ideal animal; the digest is the same wherever the run lies.
+VL_CODE_SHA256 = hashlib.sha256(
+    b"".join(
+        p.name.encode() + b"\0" + p.read_bytes()
+        for p in sorted(Path(find_spec("insectmodel.virtual_lab").submodule_search_locations[0]).glob("*.py"))
+    )
+).hexdigest()
 
 
 rule virtual_lab_review:
@@ -24,8 +36,12 @@ rule virtual_lab_review:
                    category="Virtual lab")
             for p in VL_PROTOCOLS
         ],
+        vector=[str(RESULTS / "figures" / f"{k}.svg") for k in VL_FIGS]
+        + [str(RESULTS / "virtual_lab" / "review" / f"{p}.svg") for p in VL_PROTOCOLS],
     log:
         "logs/virtual_lab/review.log",
+    benchmark:
+        "logs/benchmark/virtual_lab_review.tsv"
     params:
         folder=lambda wc, input: str(Path(input.metadata).parent),
         figures=lambda wc, output: str(Path(output.fig_3_1).parent),
@@ -40,14 +56,16 @@ rule virtual_lab_ideal_animal:
     """Noise-free regeneration of a synthetic animal (same seed, sensor noise and drift off)."""
     input:
         settings=VL["settings"],
-        # the generator's code: a changed virtual muscle re-makes the ideal recordings
-        code=sorted(str(p) for p in Path(workflow.basedir, "src", "insectmodel", "virtual_lab").glob("*.py")),
     output:
         directory(RESULTS / "virtual_lab" / "ideal" / "{animal}"),
     log:
         "logs/virtual_lab/ideal_{animal}.log",
+    benchmark:
+        "logs/benchmark/virtual_lab_ideal_animal/{animal}.tsv"
     params:
         seed=lambda wc: VL["seeds"][wc.animal],
+        # the generator's code: a changed virtual muscle re-makes the ideal recordings (params trigger)
+        code_sha256=VL_CODE_SHA256,
     conda:
         ENV
     script:

@@ -1,6 +1,11 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-description: insectmodel workflow configuration
+description: >-
+  insectmodel workflow configuration (config/README.md documents every setting). Strict: every object
+  sets additionalProperties false, so a misspelt key is an error naming it; the only open mappings are
+  virtual_lab.seeds (animal -> seed), report.tolerances (registry item -> bound; keys checked in
+  workflow/rules/report_helpers.smk) and stepping.model (keys checked in workflow/rules/stepping.smk).
 type: object
+additionalProperties: false
 properties:
   raw_data_dir:
     type: string
@@ -11,6 +16,7 @@ properties:
     type: string
   validation:
     type: object
+    additionalProperties: false
     properties:
       sample_interval_rtol:
         type: number
@@ -18,6 +24,7 @@ properties:
     required: [sample_interval_rtol]
   virtual_lab:
     type: object
+    additionalProperties: false
     description: virtual lab (synthetic raw recordings, issue 3)
     properties:
       settings:
@@ -32,6 +39,7 @@ properties:
     required: [settings, seeds, review_animal]
   report:
     type: object
+    additionalProperties: false
     description: HTML report settings (insectmodel.report)
     properties:
       wait_for_stages:
@@ -51,6 +59,7 @@ properties:
           additionalProperties: false
   stepping:
     type: object
+    additionalProperties: false
     description: Chapter 2 stepping simulations (issue 6)
     properties:
       conditions:
@@ -59,11 +68,16 @@ properties:
         items: {enum: [middle_sideways, middle_forward, front_forward, hind_forward]}
       duration_s: {type: number, exclusiveMinimum: 0}
       timestep_s: {type: number, exclusiveMinimum: 0, maximum: 0.005}
+      quarter_dt_check:
+        type: boolean
+        default: false
+        description: also run every condition at dt/4 (a convergence check beyond the dt/2 criterion; opt-in, 4x the cost)
       record_interval_s: {type: number, exclusiveMinimum: 0}
       control_interval_s: {type: number, exclusiveMinimum: 0}
       figure_window_s: {type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2}
       criteria:
         type: object
+        additionalProperties: false
         properties:
           min_cycles: {type: integer, minimum: 1}
           max_period_cv: {type: number, exclusiveMinimum: 0}
@@ -73,6 +87,7 @@ properties:
         required: [min_cycles, max_period_cv, min_conformity, max_half_dt_change, analysis_start_s]
       robustness:
         type: object
+        additionalProperties: false
         properties:
           conditions:
             type: array
@@ -88,6 +103,7 @@ properties:
             additionalProperties: false
           stable:
             type: object
+            additionalProperties: false
             properties:
               min_conformity: {type: number, minimum: 0, maximum: 1}
               max_period_cv: {type: number, exclusiveMinimum: 0}
@@ -96,6 +112,7 @@ properties:
         required: [conditions, duration_s, seeds, levels, stable]
       video:
         type: object
+        additionalProperties: false
         properties:
           duration_s: {type: number, exclusiveMinimum: 0}
           fps: {type: integer, minimum: 1}
@@ -103,10 +120,15 @@ properties:
           height: {type: integer, minimum: 16}
           camera: {type: string}
         required: [duration_s, fps, width, height, camera]
-      model: {type: object}
+      model:
+        type: object
+        description: >-
+          overrides of src/insectmodel/data/stepping_model.yaml; its keys are checked at parse time
+          (workflow/rules/stepping.smk), an unknown one is an error naming it
     required: [conditions, duration_s, timestep_s, control_interval_s, record_interval_s, figure_window_s, criteria, robustness, video, model]
   simulation:
     type: object
+    additionalProperties: false
     description: chapter-5 muscle simulations (docs/simulation.md)
     properties:
       dt_s: {type: number, exclusiveMinimum: 0, description: "integration step of the final simulations (s)"}
@@ -118,6 +140,7 @@ properties:
       compare_interval_s: {type: number, exclusiveMinimum: 0}
       activation_search:
         type: object
+        additionalProperties: false
         properties:
           tau_range_s: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2}
           scaling_range: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2}
@@ -126,6 +149,7 @@ properties:
             minItems: 1
             items:
               type: object
+              additionalProperties: false
               properties:
                 points: {type: integer, minimum: 3}
                 half_width: {type: number, exclusiveMinimum: 0}
@@ -134,6 +158,7 @@ properties:
               required: [points, dt_s, align_pulses]
           gauss_newton:
             type: object
+            additionalProperties: false
             properties:
               iterations: {type: integer, minimum: 0}
               dt_s: {type: number, exclusiveMinimum: 0}
@@ -144,6 +169,7 @@ properties:
                window_post_s, compare_interval_s, activation_search]
   extraction:
     type: object
+    additionalProperties: false
     description: curve extraction from traces (issue 4, section 3.2.4)
     properties:
       passive_readout_s: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
@@ -154,6 +180,7 @@ properties:
       baseline_window_s: {type: number, exclusiveMinimum: 0}
       quick_release:
         type: object
+        additionalProperties: false
         properties:
           f1_window_s: {type: number, exclusiveMinimum: 0}
           f1_instant_s: {type: number, minimum: 0}
@@ -166,6 +193,7 @@ properties:
           rapid_phase_s: {type: number, exclusiveMinimum: 0}
           reference:
             type: object
+            additionalProperties: false
             properties:
               counter_force_rel: {type: number}
               frequency_hz: {type: number}
@@ -180,6 +208,7 @@ properties:
                default_rest_length_mm]
   fits:
     type: object
+    additionalProperties: false
     description: per-animal Hill-type fits (issue 4, section 3.3)
     properties:
       k3_source: {type: string, enum: [analytic, linear]}
@@ -190,6 +219,7 @@ properties:
     required: [k3_source, bootstrap_replicates, bootstrap_seed, ci_level]
   population:
     type: object
+    additionalProperties: false
     description: chapter 4 pooled results (issue 4)
     properties:
       example_animal: {type: string}
