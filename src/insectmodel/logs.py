@@ -10,6 +10,20 @@ import time
 from pathlib import Path
 
 
+def _peak_rss_mib(usage) -> float:
+    """This process's own peak resident set (VmHWM). ru_maxrss is not used where VmHWM exists: Linux carries
+    it over from the parent across fork + exec, so a script started by Snakemake would report at least
+    Snakemake's own size. ru_maxrss of the children is such an upper bound (their parent's size at fork)."""
+    try:
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024
+    except OSError:
+        pass
+    return usage.ru_maxrss / 1024
+
+
 @contextlib.contextmanager
 def script_logging(log_path: str | Path | None):
     """Send stdout, stderr and the logging module to ``log_path`` for the duration of a script.
@@ -36,11 +50,15 @@ def script_logging(log_path: str | Path | None):
             raise
         else:
             # where a job's time goes: its own work, and the interpreter start-up and imports before it
+            # peak resident memory of this process and of its largest waited-for child (ffmpeg,
+            # chromium): what the SLURM profile's mem_mb is measured from (docs/cluster.md)
             usage = resource.getrusage(resource.RUSAGE_SELF)
+            children = resource.getrusage(resource.RUSAGE_CHILDREN)
             logging.getLogger("insectmodel").info(
                 "resources: script body %.2f s wall, %.2f CPU-s; whole process %.2f CPU-s "
-                "(start-up and imports %.2f CPU-s)", time.perf_counter() - wall0, time.process_time() - cpu0,
-                usage.ru_utime + usage.ru_stime, cpu0)
+                "(start-up and imports %.2f CPU-s); peak RSS %.0f MiB, children %.0f MiB",
+                time.perf_counter() - wall0, time.process_time() - cpu0,
+                usage.ru_utime + usage.ru_stime, cpu0, _peak_rss_mib(usage), children.ru_maxrss / 1024)
         finally:
             root.removeHandler(handler)
             fh.flush()
