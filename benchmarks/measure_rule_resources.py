@@ -1,0 +1,110 @@
+"""Measure every rule's CPU time, wall time and peak memory from a finished run and write the SLURM
+profile's per-rule requests from them (issue 17; docs/cluster.md).
+
+    .venv/bin/snakemake --cores 2 --forceall          # a complete run whose logs carry peak memory
+    .venv/bin/python benchmarks/measure_rule_resources.py [--workdir .] [--write]
+
+Reads the job logs (their last "resources:" line) and Snakemake's metadata of the run in --workdir,
+measures the memory of one Snakemake process on this workflow (a dry run's peak RSS: a SLURM job runs
+two of them around its script), and prints per rule: jobs, longest job, most CPU time, largest peak
+memory, and the threads / mem_mb / runtime that follow by insectmodel.cluster.RequestPolicy.
+--write stores the table as profiles/slurm/measured_resources.tsv and replaces the block between the
+"BEGIN measured" / "END measured" markers of profiles/slurm/config.yaml. A rule without a measured job
+makes the script fail: nothing is guessed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "src"))
+
+from insectmodel.cluster import RequestPolicy, derive_requests, read_job_records, rule_table  # noqa: E402
+
+PROFILE = ROOT / "profiles" / "slurm" / "config.yaml"
+TABLE = ROOT / "profiles" / "slurm" / "measured_resources.tsv"
+BEGIN, END = "# BEGIN measured", "# END measured"
+
+
+def snakemake_rss_mib(workdir: Path) -> float:
+    """Peak RSS of one `snakemake -n` of the whole workflow (the parse and DAG a job step repeats)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    subprocess.run([sys.executable, "-m", "snakemake", "-n", "--nolock", "--quiet", "all"], cwd=workdir,
+                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    if after <= before:
+        raise RuntimeError("could not measure the Snakemake process (its peak RSS is not above this script's)")
+    return after / 1024.0
+
+
+def all_rules(workdir: Path) -> list[str]:
+    out = subprocess.run([sys.executable, "-m", "snakemake", "--list-rules", "--nolock"], cwd=workdir, check=True,
+                         capture_output=True, text=True).stdout
+    return sorted(line.strip() for line in out.splitlines() if line.strip() and line.strip() != "all")
+
+
+def profile_block(req, provenance: list[str]) -> str:
+    lines = [BEGIN + " (written by benchmarks/measure_rule_resources.py --write; do not edit by hand)"]
+    lines += [f"# {p}" for p in provenance]
+    lines.append("set-threads:")
+    lines += [f"  {r.rule}: {int(r.threads)}" for r in req.itertuples()]
+    lines.append("set-resources:")
+    lines += [f"  {r.rule}: {{mem_mb: {int(r.mem_mb)}, runtime: {int(r.runtime)}}}" for r in req.itertuples()]
+    lines.append(END)
+    return "\n".join(lines) + "\n"
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--workdir", default=str(ROOT), help="directory of the finished run (logs/, .snakemake/)")
+    ap.add_argument("--write", action="store_true", help="write the table and the profile block")
+    args = ap.parse_args()
+    workdir = Path(args.workdir).resolve()
+
+    jobs = read_job_records(workdir)
+    table = rule_table(jobs)
+    missing = sorted(set(all_rules(workdir)) - set(table.loc[table["measured"] > 0, "rule"]))
+    no_mem = sorted(table.loc[table["max_rss_mib"].isna(), "rule"])
+    if missing or no_mem:
+        print(f"rules without a measured job: {missing}; without peak memory (logs from before it was logged): "
+              f"{no_mem}. Run the whole workflow (--forceall) in {workdir} first.", file=sys.stderr)
+        return 1
+    sm_rss = snakemake_rss_mib(workdir)
+    policy = RequestPolicy(overhead_mib=2.0 * sm_rss)
+    req = derive_requests(table, policy)
+    cols = ["rule", "jobs", "max_job_wall_s", "sum_job_wall_s", "max_cpu_s", "max_cpu_per_wall", "max_rss_mib",
+            "max_child_rss_mib", "threads", "mem_mb", "runtime"]
+    print(req[cols].to_string(index=False, float_format=lambda v: f"{v:.1f}"))
+    print(f"\nSnakemake process: {sm_rss:.0f} MiB (x2 per SLURM job = {policy.overhead_mib:.0f} MiB overhead); "
+          f"{len(jobs)} jobs; total job wall {jobs['job_wall_s'].sum():.0f} s, CPU {jobs['cpu_s'].sum():.0f} s")
+    if args.write:
+        stamp = time.strftime("%Y-%m-%d", time.gmtime(max(p.stat().st_mtime for p in (workdir / "logs").rglob("*.log"))))
+        provenance = [
+            f"measured {stamp} on {platform.node()} ({os.cpu_count()} cores) from {len(jobs)} jobs of one complete run",
+            f"of the default config; Snakemake process {sm_rss:.0f} MiB. Policy: mem_mb = {policy.mem_factor} x peak RSS "
+            f"(script + child) + {policy.overhead_mib:.0f} MiB,",
+            f"rounded up to {policy.mem_step_mib}, >= {policy.mem_min_mib}; runtime = {policy.runtime_factor} x longest job "
+            f"+ {policy.runtime_overhead_s:.0f} s, in minutes, >= {policy.runtime_min_min}.",
+            "Per-job numbers: profiles/slurm/measured_resources.tsv",
+        ]
+        TABLE.write_text(req[cols].to_csv(sep="\t", index=False, float_format="%.6g", lineterminator="\n"))
+        text = PROFILE.read_text()
+        if BEGIN not in text or END not in text:
+            raise SystemExit(f"{PROFILE}: no '{BEGIN}' ... '{END}' block to replace")
+        head, rest = text.split(BEGIN, 1)
+        tail = rest.split(END, 1)[1].lstrip("\n")
+        PROFILE.write_text(head + profile_block(req, provenance) + tail)
+        print(f"wrote {TABLE.relative_to(ROOT)} and the measured block of {PROFILE.relative_to(ROOT)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
