@@ -19,7 +19,7 @@ set -euo pipefail
 DIR=${1:?usage: slurm-up.sh DIR}
 mkdir -p "$DIR"
 DIR=$(cd "$DIR" && pwd)
-TIMEOUT_S=${SLURM_UP_TIMEOUT_S:-60}
+TIMEOUT_S=${SLURM_UP_TIMEOUT_S:-120}
 
 fail() {
   echo "slurm-up: $*" >&2
@@ -131,8 +131,8 @@ done
 
 # --- one trivial job end to end: submission, launch on slurmd, completion ---
 out="$DIR/tmp/probe.out"
-jid=$(sbatch --parsable --wait -o "$out" -t 1 --mem 10 --wrap "env -u SLURM_CONF PATH=$DIR/bin:\$PATH srun -n1 echo slurm-probe-ok" 2>"$DIR/tmp/probe.err") \
-  || fail "probe job failed: $(cat "$DIR/tmp/probe.err")"
+jid=$(timeout "$TIMEOUT_S" sbatch --parsable --wait -o "$out" -t 1 --mem 10 --wrap "env -u SLURM_CONF PATH=$DIR/bin:\$PATH srun -n1 echo slurm-probe-ok" 2>"$DIR/tmp/probe.err") \
+  || fail "probe job failed or did not finish within ${TIMEOUT_S} s: $(cat "$DIR/tmp/probe.err")"
 grep -q slurm-probe-ok "$out" || fail "probe job $jid wrote no output"
 echo "slurm-up: node $HOST idle ($NODE_HW), probe job $jid completed"
 echo "slurm-up: export SLURM_CONF=$SLURM_CONF PATH=$DIR/bin:\$PATH"

@@ -10,7 +10,8 @@ two of them around its script), and prints per rule: jobs, longest job, most CPU
 memory, and the threads / mem_mb / runtime that follow by insectmodel.cluster.RequestPolicy.
 --write stores the table as profiles/slurm/measured_resources.tsv and replaces the block between the
 "BEGIN measured" / "END measured" markers of profiles/slurm/config.yaml. A rule without a measured job
-makes the script fail: nothing is guessed.
+makes the script fail (nothing is guessed); with --partial it is listed as not measured, without a
+request, so that the profile's default-resources apply to it until a complete run is measured.
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+
+import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
@@ -54,10 +57,14 @@ def all_rules(workdir: Path) -> list[str]:
 def profile_block(req, provenance: list[str]) -> str:
     lines = [BEGIN + " (written by benchmarks/measure_rule_resources.py --write; do not edit by hand)"]
     lines += [f"# {p}" for p in provenance]
+    done = req[req["mem_mb"].notna()]
+    missing = list(req.loc[req["mem_mb"].isna(), "rule"])
+    if missing:
+        lines.append(f"# NOT MEASURED (no finished job in the measured run; default-resources apply): {', '.join(missing)}")
     lines.append("set-threads:")
-    lines += [f"  {r.rule}: {int(r.threads)}" for r in req.itertuples()]
+    lines += [f"  {r.rule}: {int(r.threads)}" for r in done.itertuples()]
     lines.append("set-resources:")
-    lines += [f"  {r.rule}: {{mem_mb: {int(r.mem_mb)}, runtime: {int(r.runtime)}}}" for r in req.itertuples()]
+    lines += [f"  {r.rule}: {{mem_mb: {int(r.mem_mb)}, runtime: {int(r.runtime)}}}" for r in done.itertuples()]
     lines.append(END)
     return "\n".join(lines) + "\n"
 
@@ -66,36 +73,44 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--workdir", default=str(ROOT), help="directory of the finished run (logs/, .snakemake/)")
     ap.add_argument("--write", action="store_true", help="write the table and the profile block")
+    ap.add_argument("--partial", action="store_true",
+                    help="allow rules without a measured job: they are listed as not measured, without a request")
     args = ap.parse_args()
     workdir = Path(args.workdir).resolve()
 
     jobs = read_job_records(workdir)
     table = rule_table(jobs)
-    missing = sorted(set(all_rules(workdir)) - set(table.loc[table["measured"] > 0, "rule"]))
-    no_mem = sorted(table.loc[table["max_rss_mib"].isna(), "rule"])
-    if missing or no_mem:
-        print(f"rules without a measured job: {missing}; without peak memory (logs from before it was logged): "
-              f"{no_mem}. Run the whole workflow (--forceall) in {workdir} first.", file=sys.stderr)
+    rules = all_rules(workdir)
+    table = table[table["rule"].isin(rules)]
+    measured = set(table.loc[(table["measured"] > 0) & table["max_rss_mib"].notna(), "rule"])
+    missing = sorted(set(rules) - measured)
+    if missing and not args.partial:
+        print(f"rules without a measured job (or only logs from before peak memory was logged): {missing}. "
+              f"Run the whole workflow (--forceall) in {workdir} first, or pass --partial.", file=sys.stderr)
         return 1
     sm_rss = snakemake_rss_mib(workdir)
     policy = RequestPolicy(overhead_mib=2.0 * sm_rss)
-    req = derive_requests(table, policy)
+    req = derive_requests(table[table["rule"].isin(measured)], policy)
+    # unmeasured rules: listed with no request (they fall back to the profile's default-resources)
+    req = pd.concat([req, pd.DataFrame({"rule": missing, "jobs": 0})], ignore_index=True).sort_values(
+        "rule", kind="mergesort").reset_index(drop=True)
     cols = ["rule", "jobs", "max_job_wall_s", "sum_job_wall_s", "max_cpu_s", "max_cpu_per_wall", "max_rss_mib",
             "max_child_rss_mib", "threads", "mem_mb", "runtime"]
-    print(req[cols].to_string(index=False, float_format=lambda v: f"{v:.1f}"))
+    print(req[cols].to_string(index=False, float_format=lambda v: f"{v:.1f}", na_rep="-"))
     print(f"\nSnakemake process: {sm_rss:.0f} MiB (x2 per SLURM job = {policy.overhead_mib:.0f} MiB overhead); "
           f"{len(jobs)} jobs; total job wall {jobs['job_wall_s'].sum():.0f} s, CPU {jobs['cpu_s'].sum():.0f} s")
     if args.write:
         stamp = time.strftime("%Y-%m-%d", time.gmtime(max(p.stat().st_mtime for p in (workdir / "logs").rglob("*.log"))))
         provenance = [
-            f"measured {stamp} on {platform.node()} ({os.cpu_count()} cores) from {len(jobs)} jobs of one complete run",
+            f"measured {stamp} on {platform.node()} ({os.cpu_count()} cores, shared) from the {len(jobs)} finished jobs of one run",
             f"of the default config; Snakemake process {sm_rss:.0f} MiB. Policy: mem_mb = {policy.mem_factor} x peak RSS "
             f"(script + child) + {policy.overhead_mib:.0f} MiB,",
             f"rounded up to {policy.mem_step_mib}, >= {policy.mem_min_mib}; runtime = {policy.runtime_factor} x longest job "
             f"+ {policy.runtime_overhead_s:.0f} s, in minutes, >= {policy.runtime_min_min}.",
             "Per-job numbers: profiles/slurm/measured_resources.tsv",
         ]
-        TABLE.write_text(req[cols].to_csv(sep="\t", index=False, float_format="%.6g", lineterminator="\n"))
+        out = req[cols].astype({"jobs": int})
+        TABLE.write_text(out.to_csv(sep="\t", index=False, float_format="%.6g", lineterminator="\n"))
         text = PROFILE.read_text()
         if BEGIN not in text or END not in text:
             raise SystemExit(f"{PROFILE}: no '{BEGIN}' ... '{END}' block to replace")

@@ -67,13 +67,13 @@ def test_jobs_are_found_through_snakemake_metadata_and_reduced_per_rule(tmp_path
     table = rule_table(jobs).set_index("rule")
     assert table.loc["fit_animal", "jobs"] == 2 and table.loc["fit_animal", "max_rss_mib"] == 450.0
     assert table.loc["fit_animal", "max_job_wall_s"] == 31.0 and table.loc["fit_animal", "sum_job_wall_s"] == 41.0
-    policy = RequestPolicy(mem_factor=1.5, overhead_mib=320.0, mem_step_mib=100, mem_min_mib=500, runtime_factor=3.0,
+    policy = RequestPolicy(mem_factor=1.5, overhead_mib=320.0, mem_step_mib=100, mem_min_mib=500, runtime_factor=2.0,
                            runtime_overhead_s=60.0, runtime_min_min=5)
     req = derive_requests(table.reset_index(), policy).set_index("rule")
     assert req.loc["fit_animal", "mem_mb"] == 1000  # 1.5 * 450 + 320 = 995 -> 1000
     assert req.loc["stepping_video", "mem_mb"] == 2000  # 1.5 * (200 + 900 of the child) + 320 = 1970 -> 2000
-    assert req.loc["fit_animal", "runtime"] == 5  # 3 * 31 + 60 = 153 s -> 3 min -> the 5-minute floor
-    assert req.loc["stepping_video", "runtime"] == 5  # 3 * 61 + 60 = 243 s
+    assert req.loc["fit_animal", "runtime"] == 5  # 2 * 31 + 60 = 122 s -> 3 min -> the 5-minute floor
+    assert req.loc["stepping_video", "runtime"] == 5  # 2 * 61 + 60 = 182 s
     assert (req["threads"] == 1).all()
 
 
@@ -97,18 +97,26 @@ def test_missing_metadata_names_the_folder(tmp_path):
         read_job_records(tmp_path)
 
 
-def test_every_rule_has_a_measured_request_and_every_grouped_rule_exists():
+def test_every_rule_is_listed_and_every_measured_rule_has_its_measured_request():
     profile = yaml.safe_load(PROFILE.read_text())
     rules = subprocess.run([sys.executable, "-m", "snakemake", "--list-rules", "--nolock"], cwd=REPO, check=True,
                            capture_output=True, text=True).stdout.split()
     rules = sorted(r for r in rules if r != "all")
-    assert sorted(profile["set-resources"]) == rules
-    assert sorted(profile["set-threads"]) == rules
     assert set(profile["groups"]) <= set(rules)
     assert set(profile["group-components"]) == set(profile["groups"].values())
     measured = pd.read_csv(REPO / "profiles" / "slurm" / "measured_resources.tsv", sep="\t").set_index("rule")
+    assert sorted(measured.index) == rules  # a new rule must be measured (or listed as not measured)
+    with_request = sorted(measured.index[measured["mem_mb"].notna()])
+    assert sorted(profile["set-resources"]) == with_request and sorted(profile["set-threads"]) == with_request
     for rule, req in profile["set-resources"].items():
-        assert req["mem_mb"] == measured.loc[rule, "mem_mb"] and req["runtime"] == measured.loc[rule, "runtime"], rule
+        m = measured.loc[rule]
+        assert m["jobs"] >= 1
+        assert req["mem_mb"] == m["mem_mb"] and req["runtime"] == m["runtime"], rule
+        assert profile["set-threads"][rule] == m["threads"], rule
         # a request is never below what its job was measured to use
-        assert req["mem_mb"] > measured.loc[rule, "max_rss_mib"] + measured.loc[rule, "max_child_rss_mib"], rule
-        assert req["runtime"] * 60 > measured.loc[rule, "max_job_wall_s"], rule
+        assert req["mem_mb"] > m["max_rss_mib"] + m["max_child_rss_mib"], rule
+        assert req["runtime"] * 60 > m["max_job_wall_s"], rule
+    # a rule without a measurement gets the documented defaults, not a typed-in number
+    unmeasured = sorted(set(rules) - set(with_request))
+    assert all(measured.loc[r, "jobs"] == 0 for r in unmeasured)
+    assert "mem_mb" in profile["default-resources"] and "runtime" in profile["default-resources"]

@@ -82,7 +82,8 @@ def rule_table(jobs: pd.DataFrame) -> pd.DataFrame:
         "max_job_wall_s": g["job_wall_s"].max(),
         "sum_job_wall_s": g["job_wall_s"].sum(),
         "max_cpu_s": g["cpu_s"].max(),
-        "max_cpu_per_wall": (jobs["cpu_s"] / jobs["body_wall_s"].where(jobs["body_wall_s"] > 0)).groupby(
+        # parallelism of the script's own work (start-up is serial); scripts under 1 s too short to tell
+        "max_cpu_per_wall": (jobs["body_cpu_s"] / jobs["body_wall_s"].where(jobs["body_wall_s"] >= 1.0)).groupby(
             jobs["rule"]).max(),
         "max_rss_mib": g["rss_mib"].max(),
         "max_child_rss_mib": g["child_rss_mib"].max(),
@@ -99,13 +100,13 @@ class RequestPolicy:
     up to ``mem_step_mib``; never below ``mem_min_mib``.
     runtime: ``runtime_factor`` x the longest job + ``runtime_overhead_s`` (the job's own Snakemake start-ups),
     in whole minutes, never below ``runtime_min_min``.
-    threads: 1 unless a job used more CPU time than script wall time (then the rounded-up ratio)."""
+    threads: 1 unless a job's script used more CPU time than wall time (then the rounded-up ratio)."""
 
     mem_factor: float = 1.5
     overhead_mib: float = 350.0
     mem_step_mib: int = 100
     mem_min_mib: int = 500
-    runtime_factor: float = 3.0
+    runtime_factor: float = 2.0
     runtime_overhead_s: float = 60.0
     runtime_min_min: int = 5
     threads_ratio: float = 1.2
