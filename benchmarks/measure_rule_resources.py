@@ -51,7 +51,8 @@ def snakemake_rss_mib(workdir: Path) -> float:
 def all_rules(workdir: Path) -> list[str]:
     out = subprocess.run([sys.executable, "-m", "snakemake", "--list-rules", "--nolock"], cwd=workdir, check=True,
                          capture_output=True, text=True).stdout
-    return sorted(line.strip() for line in out.splitlines() if line.strip() and line.strip() != "all")
+    # one rule a line, its docstring (if any) after the name
+    return sorted({line.split()[0] for line in out.splitlines() if line.strip()} - {"all"})
 
 
 def profile_block(req, provenance: list[str]) -> str:

@@ -100,8 +100,8 @@ def test_missing_metadata_names_the_folder(tmp_path):
 def test_every_rule_is_listed_and_every_measured_rule_has_its_measured_request():
     profile = yaml.safe_load(PROFILE.read_text())
     rules = subprocess.run([sys.executable, "-m", "snakemake", "--list-rules", "--nolock"], cwd=REPO, check=True,
-                           capture_output=True, text=True).stdout.split()
-    rules = sorted(r for r in rules if r != "all")
+                           capture_output=True, text=True).stdout.splitlines()
+    rules = sorted({line.split()[0] for line in rules if line.strip()} - {"all"})  # name, then docstring
     assert set(profile["groups"]) <= set(rules)
     assert set(profile["group-components"]) == set(profile["groups"].values())
     measured = pd.read_csv(REPO / "profiles" / "slurm" / "measured_resources.tsv", sep="\t").set_index("rule")
