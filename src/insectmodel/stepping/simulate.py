@@ -46,6 +46,9 @@ class RunConfig:
     seed: int = 0
     model_overrides: dict = field(default_factory=dict)
     threshold_overrides: dict = field(default_factory=dict)
+    # plug-in FT extensor (issue 15): an object with attach(setup, cfg) -> command/step/record/finish,
+    # e.g. stepping.hill_extensor.HillExtensorSpec; None = the linear extensor of section 2.2.2
+    extensor: object = None
 
     def __post_init__(self):
         for name in ("duration_s", "timestep_s", "record_interval_s", "control_interval_s"):
@@ -150,6 +153,7 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
     s = s or setup(cfg)
     m, d = s.model, s.data
     settle(s)
+    ext = cfg.extensor.attach(s, cfg) if cfg.extensor is not None else None
     step = s.controller.fast_step()
     dt = m.opt.timestep
     n = int(round(cfg.duration_s / dt))
@@ -207,6 +211,8 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
                     nm = 1.0 + cfg.activation_noise_rel * rng.standard_normal((chunk, 6))
                 r = nm[u % chunk]
                 acts = [max(0.0, x * y) for x, y in zip(acts, r)]
+            if ext is not None:
+                acts = ext.command(acts)  # extensor level -> the plug-in muscle; its actuator gets 0
             ctrl[lo] = acts[0]
             ctrl[lo + 1] = acts[1]
             ctrl[lo + 2] = acts[2]
@@ -227,9 +233,13 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
             row[14] = sens[12]
             row[15] = sens[6]
             rec_state.append(state)
+            if ext is not None:
+                ext.record()
             j += 1
         if cb_every and k % cb_every == 0:
             callback(m, d)
+        if ext is not None:
+            ext.step()  # muscle state over [t, t + dt], its torque applied during this mj_step
         mujoco.mj_step(m, d)
     wall = time.perf_counter() - w0
     rec_f = rec_f[:j]
@@ -249,5 +259,7 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
             "contact_force_mN": rec_f[:, 15],
         }
     )
+    if ext is not None:
+        table = ext.finish(table)
     transitions = pd.DataFrame(trans, columns=["time_s", "from_state", "to_state", "signal"])
     return RunResult(table, transitions, cfg, s.leg, n, wall)

@@ -1,0 +1,413 @@
+"""File-level steps of the muscle-driven stepping stage (issue 15; workflow/rules/hill_stepping.smk).
+
+Per animal (any valid animal with a chapter-3 fit): the fitted extensor in each chapter-5 configuration
+drives the middle leg (sideways and forward); the individual model also at dt/2 (convergence) and under
+angle / activation noise (section 2.4.3.1).  The summary step adds the linear-muscle references, the
+animal-independent ``all_averaged`` configuration, the tables, figures and a video.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from insectmodel.muscle import HillParameters
+from insectmodel.simulation.configurations import (ActivationDynamics, MuscleModel, mean_ad, mean_hill,
+                                                   with_fmax)
+from insectmodel.simulation.model import Damping
+from insectmodel.stepping import analysis, body, hill_extensor, robustness, simulate
+from insectmodel.stepping.muscles import MuscleSpec, muscle_specs
+
+CONFIGURATIONS = ("muscle_specific", "fmax_averaged", "fmax_specific", "all_averaged")
+ANIMAL_CONFIGURATIONS = ("muscle_specific", "fmax_averaged", "fmax_specific")  # all_averaged: once, in the summary
+POPULATION = "population"  # the 'animal' of the all_averaged rows
+
+
+def write_tsv(df: pd.DataFrame, path):
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    df.to_csv(path, sep="\t", index=False, float_format="%.6g", lineterminator="\n")
+
+
+def read_tsv(path) -> pd.DataFrame:
+    if not Path(path).is_file():
+        raise FileNotFoundError(f"hill stepping: expected table {path} does not exist")
+    return pd.read_csv(path, sep="\t")
+
+
+# ----------------------------------------------------------------------------------------------
+# models
+
+
+def load_models(params_paths: dict[str, str], paradigm_paths: dict[str, str], log=None):
+    """Hill parameters of every animal in ``params_paths`` and activation dynamics of those in
+    ``paradigm_paths`` (the chapter-5 animals).  An animal without chapter-5 activation dynamics (no
+    physiological trials, e.g. J) gets the chapter-5 mean (rates averaged, configurations.mean_ad) and
+    is flagged.  Returns ({animal: MuscleModel}, {animal: ad_source}, chapter-5 animals)."""
+    from insectmodel.simulation.pipeline import activation_of, load_models_with_fallback
+
+    hills, _subst = load_models_with_fallback(params_paths, log)
+    ads = {a: activation_of(p) for a, p in sorted(paradigm_paths.items())}
+    if not ads:
+        raise ValueError("hill stepping: no animal has chapter-5 activation dynamics")
+    ad_mean = mean_ad(list(ads.values()))
+    models, source = {}, {}
+    for a in sorted(hills):
+        if a in ads:
+            models[a], source[a] = MuscleModel(hills[a], ads[a]), "own (chapter 5)"
+        else:
+            models[a], source[a] = MuscleModel(hills[a], ad_mean), "chapter-5 mean (no physiological trials)"
+            if log:
+                log.warning("%s: no chapter-5 activation dynamics; using the mean of %s", a, ",".join(sorted(ads)))
+    return models, source, sorted(ads)
+
+
+def configurations(models: dict[str, MuscleModel], sim_animals: list[str], animal: str) -> dict[str, MuscleModel]:
+    """The chapter-5 configurations (Fig 5.1) of ``animal``; the means are over the chapter-5 animals."""
+    h_all = mean_hill([models[a].hill for a in sim_animals])
+    ad_all = mean_ad([models[a].ad for a in sim_animals])
+    if animal == POPULATION:
+        return {"all_averaged": MuscleModel(h_all, ad_all)}
+    m = models[animal]
+    return {
+        "muscle_specific": m,
+        "all_averaged": MuscleModel(h_all, ad_all),
+        "fmax_specific": MuscleModel(with_fmax(h_all, m.hill.Fmax), ad_all),
+        "fmax_averaged": MuscleModel(with_fmax(m.hill, h_all.Fmax), m.ad),
+    }
+
+
+def linear_extensor(condition: str, overrides: dict | None = None) -> tuple[MuscleSpec, float]:
+    """The stepping leg's linear extensor and its rest FT angle (deg)."""
+    params = body.model_params(overrides or {}, condition)
+    leg = simulate.stepping_leg(condition)
+    lt = body.LEG_TYPES[int(leg[1]) - 1]
+    ext = next(m for m in muscle_specs(leg, lt, body.leg_params(params, lt)) if m.name == "ext")
+    return ext, float(params["rest_posture"][lt][2])
+
+
+def settings(config: dict) -> dict:
+    hs = dict(config["hill_stepping"])
+    hs.setdefault("rate_cap_hz", None)
+    if hs["rate_cap_hz"] is None:
+        hs["rate_cap_hz"] = hill_extensor.full_activation_rate_hz()
+    return hs
+
+
+def rest_length_mm(config: dict, raw_folder) -> float:
+    """The animal's rest length as chapter 5 uses it (measured, else the default of the extraction settings)."""
+    from insectmodel.rawdata import read_animal
+    from insectmodel.simulation.pipeline import settings as sim_settings
+
+    default = float(sim_settings(config)["default_rest_length_mm"])
+    try:
+        animal = read_animal(raw_folder)
+    except Exception as exc:  # noqa: BLE001 - a user animal without raw folder: say so, use the default
+        raise ValueError(f"hill stepping: cannot read the raw folder {raw_folder}: {exc}") from exc
+    return float(animal.rest_length_or(default, "default rest length (not measured)")[0])
+
+
+def extensor_spec(hs: dict, condition: str, model: MuscleModel, damping: Damping, rest_len: float, label: str,
+                  overrides: dict | None = None) -> hill_extensor.HillExtensorSpec:
+    ext, gamma_rest = linear_extensor(condition, overrides)
+    g = hs["geometry"]
+    geo = hill_extensor.Geometry(float(g["moment_arm_mm"]), float(g["reference_angle_deg"]), rest_len)
+    tau, sc = model.ad.for_condition(isotonic=hs["activation_paradigm"] == "IT_phys")
+    return hill_extensor.build_spec(model.hill, tau, sc, damping, geo, ext, gamma_rest, float(hs["rate_cap_hz"]),
+                                    float(hs["max_level"]), label=label)
+
+
+def benchmark_spec(condition: str, params_tsv=None, paradigms_tsv=None) -> hill_extensor.HillExtensorSpec:
+    """Spec for benchmarks/bench_hill_stepping.py (fitted files if given, else Table 4.1 row A)."""
+    if params_tsv:
+        from insectmodel.simulation.pipeline import activation_of, load_parameters
+
+        hill = load_parameters(params_tsv)
+        ad = activation_of(paradigms_tsv) if paradigms_tsv else ActivationDynamics(0.04, 5.0, 0.04, 5.0)
+    else:
+        hill, ad = HillParameters.from_table_4_1("A"), ActivationDynamics(0.04, 5.0, 0.04, 5.0)
+    hs = {"geometry": {"moment_arm_mm": 0.4, "reference_angle_deg": 90.0}, "activation_paradigm": "IT_phys",
+          "rate_cap_hz": hill_extensor.full_activation_rate_hz(), "max_level": 4.0}
+    return extensor_spec(hs, condition, MuscleModel(hill, ad), Damping(0.05, 0.2), 1.41, "benchmark")
+
+
+# ----------------------------------------------------------------------------------------------
+# analysis of one run
+
+
+def phase_durations(table: pd.DataFrame, start_s: float) -> dict:
+    """Mean stance (ground contact) and swing durations of the complete phases after ``start_s``."""
+    t = table["time_s"].to_numpy(float)
+    gc = table["ground_contact"].to_numpy(int)
+    edges = np.flatnonzero(np.diff(gc) != 0) + 1
+    out = {"stance_mean_s": float("nan"), "swing_mean_s": float("nan")}
+    if edges.size < 2:
+        return out
+    seg_start, seg_end = edges[:-1], edges[1:]
+    dur = t[seg_end] - t[seg_start]
+    val = gc[seg_start]
+    ok = t[seg_start] >= start_s
+    for key, v in (("stance_mean_s", 1), ("swing_mean_s", 0)):
+        sel = ok & (val == v)
+        if sel.any():
+            out[key] = float(dur[sel].mean())
+    return out
+
+
+def _crossings(x: np.ndarray, thr: float, up: bool) -> np.ndarray:
+    a, b = x[:-1], x[1:]
+    return np.flatnonzero((a < thr) & (b >= thr)) + 1 if up else np.flatnonzero((a >= thr) & (b < thr)) + 1
+
+
+def _delays(t, command, force, start_s) -> dict:
+    """Median delay (s) from every command rise / fall (mid-level crossing) to the force's 50 % crossing
+    (between its 5th and 95th percentile after start_s) in the same direction."""
+    sel = t >= start_s
+    lo, hi = np.percentile(command[sel], [1, 99])
+    out = {"rise_delay_s": float("nan"), "fall_delay_s": float("nan"), "rise_n": 0, "fall_n": 0}
+    if not hi > lo:
+        return out
+    flo, fhi = np.percentile(force[sel], [5, 95])
+    cmid, fmid = 0.5 * (lo + hi), 0.5 * (flo + fhi)
+    for key, up in (("rise", True), ("fall", False)):
+        c = _crossings(command, cmid, up)
+        f = _crossings(force, fmid, up)
+        c = c[t[c] >= start_s]
+        d = []
+        for i, ci in enumerate(c):
+            nxt = c[i + 1] if i + 1 < c.size else t.size
+            fi = f[(f >= ci) & (f < nxt)]
+            if fi.size:
+                d.append(t[fi[0]] - t[ci])
+        if d:
+            out[f"{key}_delay_s"] = float(np.median(d))
+            out[f"{key}_n"] = len(d)
+    return out
+
+
+def linear_extensor_force(table: pd.DataFrame, ext: MuscleSpec) -> np.ndarray:
+    """Force (mN) of the linear extensor over a linear run's record (velocity by central differences)."""
+    t = table["time_s"].to_numpy(float)
+    g = np.radians(table["gamma_deg"].to_numpy(float))
+    return np.asarray(ext.force(table["act_ext"].to_numpy(float), g, np.gradient(g, t)), float)
+
+
+def timing(table: pd.DataFrame, start_s: float, linear_ext: MuscleSpec | None = None) -> dict:
+    """Force (and activation) delays after the extensor command's rise and fall."""
+    t = table["time_s"].to_numpy(float)
+    cmd = table["act_ext"].to_numpy(float)
+    if "ext_force_mN" in table:
+        d = _delays(t, cmd, table["ext_force_mN"].to_numpy(float), start_s)
+        a = _delays(t, cmd, table["ext_activation"].to_numpy(float), start_s)
+        d.update({f"activation_{k}": v for k, v in a.items() if k.endswith("_s")})
+        return d
+    return _delays(t, cmd, linear_extensor_force(table, linear_ext), start_s)
+
+
+def run_summary(res: simulate.RunResult, condition: str, duration_s: float, start_s: float, crit: dict,
+                linear_ext: MuscleSpec | None = None) -> dict:
+    s = analysis.summary(res.transitions, condition, duration_s, start_s=start_s)
+    row = {k: s[k] for k in ("cycles", "period_mean_s", "period_cv", "conformity", "coordination",
+                             "strict_conformity")}
+    row.update(phase_durations(res.table, start_s))
+    row.update(timing(res.table, start_s, linear_ext))
+    row["meets_stepping_criteria"] = analysis.meets_criteria(s, crit["min_cycles"], crit["max_period_cv"],
+                                                             crit["min_conformity"])
+    return row
+
+
+def _run_cfg(section: dict, condition: str, duration_s: float, timestep_s: float | None = None,
+             extensor=None) -> simulate.RunConfig:
+    from insectmodel.stepping.pipeline import run_config
+
+    return run_config(section, condition, timestep_s, duration_s=duration_s, extensor=extensor)
+
+
+# ----------------------------------------------------------------------------------------------
+# per animal
+
+
+def run_animal(config: dict, animal: str, params_paths: dict, paradigm_paths: dict, raw_folder, out: dict,
+               log=None) -> pd.DataFrame:
+    """runs.tsv (configuration x condition x dt), trajectory tsv of the individual model per condition,
+    robustness.tsv of the individual model; ``animal`` = POPULATION runs the all_averaged configuration."""
+    from insectmodel.simulation.pipeline import damping_of
+    from insectmodel.simulation.pipeline import settings as sim_settings
+
+    hs = settings(config)
+    section = config["stepping"]
+    crit = section["criteria"]
+    start_s = float(crit["analysis_start_s"])
+    dur = float(hs["duration_s"])
+    models, ad_source, sim_animals = load_models(params_paths, paradigm_paths, log)
+    damping = damping_of(sim_settings(config))
+    rest_len = rest_length_mm(config, raw_folder) if animal != POPULATION else float(
+        sim_settings(config)["default_rest_length_mm"])
+    confs = configurations(models, sim_animals, animal)
+    wanted = [c for c in hs["configurations"] if c in confs and (animal == POPULATION or c != "all_averaged")]
+    rows, traj = [], []
+    for cond in hs["conditions"]:
+        for conf in wanted:
+            spec = extensor_spec(hs, cond, confs[conf], damping, rest_len, f"{animal}/{conf}", section.get("model"))
+            dts = [None, float(section["timestep_s"]) / 2] if conf in hs["half_dt_configurations"] else [None]
+            for dt in dts:
+                c0 = time.process_time()
+                res = simulate.run(_run_cfg(section, cond, dur, dt, spec))
+                row = dict(animal=animal, configuration=conf, condition=cond,
+                           timestep_s=dt or float(section["timestep_s"]),
+                           ad_source=ad_source.get(animal, "chapter-5 mean"), tau_s=spec.tau_s,
+                           scaling=spec.scaling, Fmax_mN=spec.hill.Fmax,
+                           rate_low_level_hz=float(spec.rate(hs["report_levels"][0])),
+                           rate_high_level_hz=float(spec.rate(hs["report_levels"][1])),
+                           saturation_level=spec.info["saturation_level"])
+                row.update(run_summary(res, cond, dur, start_s, crit))
+                row["cpu_s"] = time.process_time() - c0
+                rows.append(row)
+                if log:
+                    log.info("%s %s %s dt=%s: %d cycles, period %.4f s, CV %.3g, %.1f CPU s", animal, conf, cond,
+                             row["timestep_s"], row["cycles"], row["period_mean_s"], row["period_cv"], row["cpu_s"])
+                if dt is None and conf == hs["trajectory_configuration"] and out.get("trajectory"):
+                    tb = res.table[["time_s", "state", "ground_contact", "gamma_deg", "beta_deg", "alpha_deg",
+                                    "tarsus_x_mm", "tarsus_y_mm", "tarsus_z_mm", *hill_extensor.HILL_COLUMNS]]
+                    traj.append(tb.assign(condition=cond))
+    runs = pd.DataFrame(rows)
+    write_tsv(runs, out["runs"])
+    if out.get("trajectory"):
+        write_tsv(pd.concat(traj, ignore_index=True) if traj else pd.DataFrame(), out["trajectory"])
+    if out.get("robustness"):
+        conf = hs["trajectory_configuration"]
+        rb = noise_sweep(hs, section, spec_of=lambda cond: extensor_spec(hs, cond, confs[conf], damping, rest_len,
+                                                                         f"{animal}/{conf}", section.get("model")))
+        write_tsv(rb.assign(animal=animal, configuration=conf), out["robustness"])
+    return runs
+
+
+def noise_sweep(hs: dict, section: dict, spec_of=None) -> pd.DataFrame:
+    """Section 2.4.3.1 sweep (robustness.sweep) with the Hill extensor (``spec_of(condition)``) or linear."""
+    rb = hs["robustness"]
+    st = section["robustness"]["stable"]
+    tables = []
+    for cond in rb["conditions"]:
+        base = _run_cfg(section, cond, float(rb["duration_s"]), extensor=spec_of(cond) if spec_of else None)
+        tables.append(robustness.sweep(base, [cond], rb["levels"], rb["seeds"], st["min_conformity"],
+                                       st["max_period_cv"], st["min_cycle_fraction"],
+                                       start_s=float(section["criteria"]["analysis_start_s"]),
+                                       max_cycle_fraction=float(st.get("max_cycle_fraction", math.inf))))
+    return pd.concat(tables, ignore_index=True)
+
+
+# ----------------------------------------------------------------------------------------------
+# linear reference
+
+
+def run_linear(config: dict, out: dict, log=None):
+    """The linear-muscle references: same conditions / duration (runs + timing), and the noise sweep."""
+    hs = settings(config)
+    section = config["stepping"]
+    crit = section["criteria"]
+    start_s = float(crit["analysis_start_s"])
+    dur = float(hs["duration_s"])
+    rows, traj = [], []
+    for cond in hs["conditions"]:
+        ext, _ = linear_extensor(cond, section.get("model"))
+        for dt in (None, float(section["timestep_s"]) / 2):
+            res = simulate.run(_run_cfg(section, cond, dur, dt))
+            row = dict(animal="linear", configuration="linear", condition=cond,
+                       timestep_s=dt or float(section["timestep_s"]))
+            row.update(run_summary(res, cond, dur, start_s, crit, linear_ext=ext))
+            rows.append(row)
+            if dt is None:
+                tb = res.table[["time_s", "state", "ground_contact", "gamma_deg", "beta_deg", "alpha_deg",
+                                "tarsus_x_mm", "tarsus_y_mm", "tarsus_z_mm", "act_ext"]]
+                traj.append(tb.assign(ext_force_mN=linear_extensor_force(res.table, ext), condition=cond))
+    write_tsv(pd.DataFrame(rows), out["runs"])
+    write_tsv(pd.concat(traj, ignore_index=True), out["trajectory"])
+    rb = noise_sweep(hs, section)
+    write_tsv(rb.assign(animal="linear", configuration="linear"), out["robustness"])
+
+
+# ----------------------------------------------------------------------------------------------
+# summary tables
+
+
+def convergence(runs: pd.DataFrame, dt: float, limit: float) -> pd.DataFrame:
+    """Per (animal, configuration, condition) with a dt/2 run: relative change of cycles and period."""
+    rows = []
+    for key, g in runs.groupby(["animal", "configuration", "condition"], sort=True):
+        full = g[np.isclose(g["timestep_s"], dt)]
+        half = g[np.isclose(g["timestep_s"], dt / 2)]
+        if full.empty or half.empty:
+            continue
+        f, h = full.iloc[0], half.iloc[0]
+        dc = abs(h["cycles"] - f["cycles"]) / f["cycles"] if f["cycles"] else np.nan
+        dp = abs(h["period_mean_s"] - f["period_mean_s"]) / f["period_mean_s"] if f["cycles"] else np.nan
+        rows.append(dict(zip(["animal", "configuration", "condition"], key), half_dt_cycles=int(h["cycles"]),
+                         half_dt_period_mean_s=h["period_mean_s"], half_dt_cycles_rel_change=dc,
+                         half_dt_period_rel_change=dp,
+                         converged=bool(dc < limit and dp < limit)))
+    return pd.DataFrame(rows)
+
+
+def summarize(config: dict, animal_runs: list[str], linear_runs: str, rob_paths: list[str], linear_rob: str,
+              out: dict):
+    """Tables: all runs at dt with convergence and criteria; done-when count; timing vs linear; robustness."""
+    section = config["stepping"]
+    hs = settings(config)
+    dt = float(section["timestep_s"])
+    lim = float(section["criteria"]["max_half_dt_change"])
+    runs = pd.concat([read_tsv(p) for p in animal_runs], ignore_index=True)
+    lin = read_tsv(linear_runs)
+    conv = convergence(pd.concat([runs, lin], ignore_index=True), dt, lim)
+    main = pd.concat([runs, lin], ignore_index=True)
+    main = main[np.isclose(main["timestep_s"], dt)].merge(conv, on=["animal", "configuration", "condition"], how="left")
+    # activation timing relative to the linear model of the same condition
+    lin_t = lin[np.isclose(lin["timestep_s"], dt)].set_index("condition")
+    main["start_earlier_s"] = main["rise_delay_s"] - main["condition"].map(lin_t["rise_delay_s"])
+    main["end_earlier_s"] = main["fall_delay_s"] - main["condition"].map(lin_t["fall_delay_s"])
+    main["period_vs_linear"] = main["period_mean_s"] / main["condition"].map(lin_t["period_mean_s"])
+    main["stable"] = main["meets_stepping_criteria"].astype(bool) & main["converged"].fillna(False).astype(bool)
+    main = main.sort_values(["condition", "configuration", "animal"], kind="stable").reset_index(drop=True)
+    write_tsv(main, out["table"])
+    # done-when: individual models, sideways
+    ind = main[(main["configuration"] == "muscle_specific") & (main["condition"] == "middle_sideways")]
+    done = pd.DataFrame([dict(condition="middle_sideways", animals=int(len(ind)),
+                              stable_animals=int(ind["stable"].sum()),
+                              stable_list=",".join(ind.loc[ind["stable"], "animal"]),
+                              not_stable_list=",".join(ind.loc[~ind["stable"], "animal"]),
+                              required=int(math.ceil(0.8 * len(ind))))])
+    done["met"] = done["stable_animals"] >= done["required"]
+    write_tsv(done, out["criteria"])
+    # timing: how much earlier must activation start / end (individual models)
+    trows = []
+    for (cond, conf), g in main[main["configuration"] != "linear"].groupby(["condition", "configuration"], sort=True):
+        trows.append(dict(condition=cond, configuration=conf, animals=int(len(g)),
+                          start_earlier_median_ms=1e3 * float(np.nanmedian(g["start_earlier_s"])),
+                          start_earlier_min_ms=1e3 * float(np.nanmin(g["start_earlier_s"])),
+                          start_earlier_max_ms=1e3 * float(np.nanmax(g["start_earlier_s"])),
+                          end_earlier_median_ms=1e3 * float(np.nanmedian(g["end_earlier_s"])),
+                          end_earlier_min_ms=1e3 * float(np.nanmin(g["end_earlier_s"])),
+                          end_earlier_max_ms=1e3 * float(np.nanmax(g["end_earlier_s"])),
+                          period_vs_linear_median=float(np.nanmedian(g["period_vs_linear"]))))
+    write_tsv(pd.DataFrame(trows), out["timing"])
+    # robustness: tolerated levels per animal, muscle vs linear
+    rob = pd.concat([read_tsv(p) for p in rob_paths] + [read_tsv(linear_rob)], ignore_index=True)
+    tol = []
+    for animal, g in rob.groupby("animal", sort=True):
+        t = robustness.tolerance(g.drop(columns=["animal", "configuration"]))
+        t.insert(0, "animal", animal)
+        frac = g.groupby(["condition", "noise"])["stable"].mean().rename("stable_fraction").reset_index()
+        tol.append(t.merge(frac, on=["condition", "noise"], how="left"))
+    tol = pd.concat(tol, ignore_index=True)
+    write_tsv(rob, out["robustness"])
+    write_tsv(tol, out["tolerance"])
+    return main, tol
+
+
+def write_info(path, **kw):
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    Path(path).write_text(json.dumps(kw, indent=1, sort_keys=True) + "\n")

@@ -1,0 +1,133 @@
+"""Issue 15: the compiled extensor step inside the stepping loop, against the chapter-5 library."""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+import yaml
+
+from insectmodel.muscle import HillParameters
+from insectmodel.simulation import activation, contraction, pipeline
+from insectmodel.simulation.configurations import ActivationDynamics, MuscleModel
+from insectmodel.simulation.model import Damping, ModelParams
+from insectmodel.stepping import analysis, hill_extensor, hill_pipeline, simulate
+
+from conftest import REPO
+
+DAMP = Damping(0.05, 0.2)
+H = 5e-4  # the stepping loop's time step
+
+
+def _spec(hill, tau=0.03, scaling=6.0, rest=1.41, moment_arm=0.4):
+    geo = hill_extensor.Geometry(moment_arm, 90.0, rest)
+    return hill_extensor.HillExtensorSpec(hill, tau, scaling, DAMP, geo, (0.0, 1.0), (0.0, 100.0))
+
+
+@pytest.fixture(scope="module")
+def physiological_H():
+    """Animal H's committed isometric physiological trials (chapter-5 traces), pulses on the 0.5 ms grid."""
+    s = pipeline.settings(yaml.safe_load(open(REPO / "config" / "config.yaml")))
+    trials = [t for t in pipeline.trials_of(REPO / "raw_data" / "H", s) if t.paradigm == "IM_phys"]
+    assert trials
+    return trials
+
+
+def test_compiled_step_agrees_with_chapter5_integrator_on_a_physiological_trace(physiological_H):
+    tr = physiological_H[0]
+    hill = HillParameters.from_table_4_1("H")
+    tau, sc = 0.03, 6.0
+    stim = np.round(tr.stim_s / H) * H  # onsets on the loop's grid: the drive is constant over every step
+    n = int(np.ceil(tr.duration_s / H))
+    t = np.arange(n + 1) * H
+    # chapter-5 library: exact activation (eqs 5.1-5.3) + the numpy reference SDIRK2 integrator (eq 5.6)
+    act = activation.activation(t, stim, tau, sc, tr.pulse_width_s)
+    act_s = activation.activation(contraction.stage_times(t), stim, tau, sc, tr.pulse_width_s)
+    ref = contraction.simulate(ModelParams.from_hill(hill), DAMP, t, act[None], act_s[None], tr.rest_length_mm,
+                               engine="numpy")
+    # compiled loop step: the pulse train as a per-step drive (scaling x fraction of the step a pulse covers)
+    x = np.zeros(n)
+    for t0 in stim:
+        k0 = int(round(t0 / H))
+        x[k0:k0 + int(round(tr.pulse_width_s / H))] = 1.0
+    ms = hill_extensor.MuscleState(_spec(hill, tau, sc, tr.rest_length_mm), H, tr.rest_length_mm)
+    f = np.empty(n + 1)
+    f[0] = ms.ws[0] * 0 + ms.ws[3]
+    a = np.empty(n + 1)
+    a[0] = 0.0
+    for k in range(n):
+        f[k + 1] = ms.step(sc * x[k], tr.rest_length_mm, 0.0)
+        a[k + 1] = ms.ws[2]
+    F = ref.force_mN[0]
+    assert F.max() > 20.0 and n > 1000  # a real contraction, not a resting muscle
+    np.testing.assert_allclose(a, act, rtol=1e-9, atol=1e-12)
+    rel = np.max(np.abs(f - F)) / np.max(np.abs(F))
+    assert rel < 1e-9, rel
+    assert ms.ws[6] == 0  # no non-converged stage
+
+
+def test_moving_muscle_step_is_second_order():
+    """Muscle-tendon length changing with the joint (accelerating shortening, CE shortening throughout):
+    the stage lengths are placed right, so the step keeps SDIRK2's second order (error ratio ~4 on dt/2).
+    (Where the CE velocity changes sign the fv kink at v = 0 lowers the order, as in chapter 5.)"""
+    hill = HillParameters.from_table_4_1("A")
+    spec = _spec(hill, rest=1.5)
+    T = 0.2
+
+    def run(h):
+        ms = hill_extensor.MuscleState(spec, h, 1.5)
+        vmin = np.inf
+        for k in range(int(round(T / h))):
+            t = k * h
+            f = ms.step(0.4, 1.5 - 0.5 * t - 2 * t * t, -0.5 - 4 * t, h)
+            vmin = min(vmin, ms.ws[1])
+        return f, vmin
+
+    (f1, _), (f2, _), (f8, vmin) = run(1e-3), run(5e-4), run(1.25e-4)
+    assert f8 > 10.0 and vmin > 0  # active, and the CE shortened all the time
+    e1, e2 = abs(f1 - f8), abs(f2 - f8)
+    assert e2 < e1 / 3.0, (e1, e2)  # a first-order scheme would give ~2
+
+
+def test_level_rate_calibration_matches_the_linear_torque():
+    hill = HillParameters.from_table_4_1("C")
+    ext, gamma_rest = hill_pipeline.linear_extensor("middle_sideways")
+    geo = hill_extensor.Geometry(0.4, 90.0, 1.41)
+    spec = hill_extensor.build_spec(hill, 0.04, 5.0, DAMP, geo, ext, gamma_rest, 200.0, 3.0)
+    r = np.asarray(spec.rates_hz)
+    assert np.all(np.diff(r) >= 0) and r[0] == 0 and r.max() <= 200.0
+    for level in (0.1, 0.5):
+        rate = float(spec.rate(level))
+        assert 0 < rate < 200.0
+        f = hill_extensor.isometric_active_force(hill, DAMP, 0.04, 5.0, float(geo.length(gamma_rest)), [rate])[0]
+        # torque of the Hill extensor at the calibrated rate = the linear extensor's at that level (rest posture)
+        assert f * 0.4 == pytest.approx(level * ext.fmax * ext.moment_arm, rel=2e-2)
+    # above the muscle's capacity the rate saturates at the cap
+    assert spec.rate(3.0) == pytest.approx(200.0)
+    assert spec.info["saturation_level"] < 3.0
+
+
+def test_hill_extensor_drives_the_leg_and_replaces_the_linear_actuator():
+    spec = hill_pipeline.extensor_spec(
+        {"geometry": {"moment_arm_mm": 0.4, "reference_angle_deg": 90.0}, "activation_paradigm": "IT_phys",
+         "rate_cap_hz": 200.0, "max_level": 4.0},
+        "middle_sideways", MuscleModel(HillParameters.from_table_4_1("A"), ActivationDynamics(0.03, 6, 0.03, 6)),
+        DAMP, 1.41, "A")
+    cfg = simulate.RunConfig("middle_sideways", duration_s=4.0, extensor=spec)
+    s = simulate.setup(cfg)
+    res = simulate.run(cfg, s)
+    tb = res.table
+    ext_id = s.ctrl_slice.start + 5
+    assert s.data.ctrl[ext_id] == 0.0  # the linear extensor actuator is off
+    for c in hill_extensor.HILL_COLUMNS:
+        assert c in tb and np.all(np.isfinite(tb[c]))
+    # the torque on the FT joint is the muscle's: -r F_SE
+    jid = s.model.joint(f"{s.leg}_gamma").dofadr[0]
+    assert s.data.qfrc_applied[jid] == pytest.approx(-0.4 * tb["ext_force_mN"].iloc[-1], rel=0.2, abs=1.0)
+    assert tb["ext_force_mN"].max() > 20
+    # the force lags the command: activation dynamics are in the loop
+    summ = hill_pipeline.run_summary(res, "middle_sideways", 4.0, 1.0, {"min_cycles": 1, "max_period_cv": 1,
+                                                                          "min_conformity": 0})
+    assert summ["rise_delay_s"] > 0.005 and summ["cycles"] >= 3
+    assert analysis.summary(res.transitions, "middle_sideways", 4.0, start_s=1.0)["conformity"] == 1.0
+    # without the plug-in the same config is the linear model (act_ext is the command, no hill columns)
+    lin = simulate.run(replace(cfg, extensor=None, duration_s=0.5))
+    assert "ext_force_mN" not in lin.table
