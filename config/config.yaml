@@ -128,3 +128,27 @@ population:
   # virtual-lab ground truth, read only by the recovery-table rule
   ground_truth_dir: src/insectmodel/virtual_lab/ground_truth
 
+
+hill_stepping:
+  # issue 15: the fitted extensor (chapters 3-5) drives the chapter-2 middle leg (docs/hill-stepping.md)
+  conditions: [middle_sideways, middle_forward]
+  configurations: [muscle_specific, fmax_averaged, fmax_specific, all_averaged]
+  duration_s: 30.0                   # individual models (muscle_specific), also run at dt/2
+  configuration_duration_s: 12.0     # the other configurations (opt-in: 30)
+  half_dt_configurations: [muscle_specific]
+  trajectory_configuration: muscle_specific
+  activation_paradigm: IT_phys       # chapter-5 activation dynamics of the isotonic paradigm (the muscle moves)
+  geometry: {moment_arm_mm: 0.4, reference_angle_deg: 90.0}  # rest length at 90 deg FT (section 3.2.2)
+  rate_cap_hz: null                  # null = 200 Hz, full activation (section 3.3.3)
+  max_level: 4.0                     # level grid of the level -> rate table (Table 2.5 units)
+  report_levels: [0.1, 0.95]         # middle-leg extensor levels of Table 2.5 (flexion, extension) shown as rates
+  robustness:                        # section 2.4.3.1 sweep of the individual models vs the linear muscle
+    conditions: [middle_sideways]
+    duration_s: 12.0
+    seeds: [11]                      # opt-in: more seeds / levels
+    levels:
+      angle: [0.0, 0.05, 0.1]
+      activation: [0.0, 0.5, 1.0]
+  figure_animal: A                   # Fig 2.2-style kinematics and the video (first valid animal if absent)
+  figure_window_s: [10.0, 13.0]
+  video: {duration_s: 3.0}

@@ -207,4 +207,19 @@ properties:
       example_animal: {type: string}
       ground_truth_dir: {type: string}
     required: [example_animal, ground_truth_dir]
+  hill_stepping:
+    type: object
+    description: muscle-driven stepping, the fitted extensor in the chapter-2 leg (issue 15)
+    properties:
+      conditions: {type: array, items: {type: string, enum: [middle_sideways, middle_forward]}, minItems: 1}
+      configurations:
+        type: array
+        items: {type: string, enum: [muscle_specific, fmax_averaged, fmax_specific, all_averaged]}
+      duration_s: {type: number, exclusiveMinimum: 0}
+      configuration_duration_s: {type: number, exclusiveMinimum: 0}
+      activation_paradigm: {type: string, enum: [IT_phys, IM_all]}
+      rate_cap_hz: {type: [number, "null"], exclusiveMinimum: 0}
+      max_level: {type: number, exclusiveMinimum: 0}
+    required: [conditions, configurations, duration_s, configuration_duration_s, half_dt_configurations,
+               trajectory_configuration, activation_paradigm, geometry, max_level, report_levels, robustness]
 required: [raw_data_dir, results_dir, reports_dir, validation]

@@ -209,6 +209,8 @@ def item_view(item: Item, results_dir: Path, assets_dir: Path, assets_rel: str, 
         "status": "present" if present else "missing",
         "reason": "" if present else registry.missing_reason(item, has_producer),
         "images": [f"{assets_rel}/{_copy(p, assets_dir)}" for p in images],
+        "videos": [f"{assets_rel}/{_copy(results_dir / o, assets_dir)}" for o in item.outputs
+                   if o.endswith(".mp4") and (results_dir / o).is_file()],
         "image_names": [p.name for p in images],
         "tables": [], "reference": None, "reference_source": ref_source, "reference_note": "",
     }

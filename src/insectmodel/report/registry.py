@@ -32,6 +32,7 @@ STAGES = {
     "virtual_lab": "virtual lab",
     "simulation": "chapter 5 muscle simulation",
     "report": "report (insectmodel.report.schematics)",
+    "hill_stepping": "muscle-driven stepping (workflow/rules/hill_stepping.smk, issue 15)",
 }
 
 
@@ -152,6 +153,20 @@ REGISTRY: tuple[Item, ...] = (
          reference="noise_tolerance_chapter_2", compare="keyed", short_label="Noise tolerance",
          keyed=Keyed("noise", "tolerated_level", ("condition", "noise"),
                      (("angle", "joint_angle_rel"), ("activation", "muscle_activation_rel")))),
+    # issue 15 (sections 2.5.3, 6.1): the fitted extensor of chapters 3-5 drives the chapter-2 leg
+    Item("musclestep_summary", "result", 2, "", "Stepping driven by the fitted Hill-type extensor: cycles, period, "
+         "CV, conformity, stance/swing, dt/2 convergence and activation timing per animal x configuration x condition",
+         "2.5.3, 6.1", "hill_stepping",
+         ("tables/hill_stepping_criteria.tsv", "tables/hill_stepping_timing.tsv", "tables/hill_stepping.tsv"),
+         short_label="Muscle-driven stepping"),
+    Item("musclestep_kinematics", "result", 2, "", "Kinematics with one animal's fitted extensor (Fig 2.2 style, "
+         "linear muscle in grey) and a video", "2.4.3.1, 2.5.3", "hill_stepping",
+         ("figures/hill_stepping_kinematics.png", "figures/hill_stepping_video.mp4"),
+         short_label="Muscle-driven kinematics"),
+    Item("musclestep_robustness", "result", 2, "", "Step period and noise robustness (section 2.4.3.1) across "
+         "animals and configurations, fitted extensor vs linear muscle", "2.4.3.1", "hill_stepping",
+         ("figures/hill_stepping_period_robustness.png", "tables/hill_stepping_tolerance.tsv",
+          "tables/hill_stepping_robustness.tsv"), short_label="Muscle-driven robustness"),
     # ---------------------------------------------------------------- chapter 3
     _fig(3, 1, "Muscle response to passive stretch", "3.2.4", "virtual_lab"),
     _fig(3, 2, "Time course of a quick-release experiment (series elasticity)", "3.2.4", "virtual_lab",

@@ -41,8 +41,8 @@ from insectmodel.simulation.model import Curves, Damping, ModelParams
 
 DEG = math.pi / 180.0
 EXT_INDEX = 5  # extensor in MUSCLE_NAMES order
-HILL_COLUMNS = ("ext_level", "ext_rate_hz", "ext_activation", "ext_force_mN", "ext_ce_length_mm",
-                "ext_mt_length_mm")
+HILL_COLUMNS = ("ext_level", "ext_rate_hz", "ext_activation", "ext_effective_level", "ext_force_mN",
+                "ext_ce_length_mm", "ext_mt_length_mm")
 
 
 def full_activation_rate_hz() -> float:
@@ -81,6 +81,10 @@ class HillExtensorSpec:
     rates_hz: tuple  # spike rate at each level
     pulse_width_s: float = 1e-3
     label: str = ""
+    # the muscle's activation expressed as a Table 2.5 level: the level whose linear-extensor torque equals
+    # the steady isometric active torque of this activation at the calibration posture (timing analysis)
+    act_grid: tuple = ()
+    effective_levels: tuple = ()
     info: dict = field(default_factory=dict, compare=False)
 
     def __post_init__(self):
@@ -96,6 +100,9 @@ class HillExtensorSpec:
 
     def rate(self, level):
         return np.interp(level, self.levels, self.rates_hz)
+
+    def effective_level(self, act):
+        return np.interp(act, self.act_grid, self.effective_levels) if self.act_grid else np.nan
 
     def param_vector(self, h: float, sens_q: int, sens_v: int, dof: int) -> np.ndarray:
         from insectmodel.stepping import hill_kernels as hk
@@ -210,7 +217,9 @@ class AttachedExtensor:
 
     def record(self):
         ws, hk = self.ws, self.hk
-        self.rows.append((self.level, self.rate, ws[hk.WS_ACT], ws[hk.WS_FORCE], ws[hk.WS_LCE], ws[hk.WS_LMT]))
+        a = ws[hk.WS_ACT]
+        self.rows.append((self.level, self.rate, a, float(self.spec.effective_level(a)), ws[hk.WS_FORCE],
+                          ws[hk.WS_LCE], ws[hk.WS_LMT]))
 
     def finish(self, table: pd.DataFrame) -> pd.DataFrame:
         if int(self.ws[self.hk.WS_FAILED]):
@@ -267,7 +276,10 @@ def level_rate_table(hill: HillParameters, damping: Damping, tau_s: float, scali
     rate_of = np.interp(demand, f_act[keep], rates[keep], right=rate_cap_hz)
     saturation_level = float(f_act[-1] * geometry.moment_arm_mm / (linear_fmax_mN * linear_moment_arm_mm))
     info = dict(calibration_length_mm=lmt, max_active_force_mN=float(f_act[-1]),
-                saturation_level=saturation_level)
+                saturation_level=saturation_level,
+                act_grid=tuple(float(x) for x in scaling * rates * pulse_width_s),
+                effective_levels=tuple(float(x) for x in f_act * geometry.moment_arm_mm
+                                       / (linear_fmax_mN * linear_moment_arm_mm)))
     return tuple(float(x) for x in levels), tuple(float(x) for x in rate_of), info
 
 
@@ -278,5 +290,7 @@ def build_spec(hill: HillParameters, tau_s: float, scaling: float, damping: Damp
     levels, rates, info = level_rate_table(hill, damping, tau_s, scaling, geometry, linear_ext.fmax,
                                            linear_ext.moment_arm, posture_gamma_deg, rate_cap_hz, max_level,
                                            pulse_width_s=pulse_width_s)
+    act_grid, eff = info.pop("act_grid"), info.pop("effective_levels")
     return HillExtensorSpec(hill, float(tau_s), float(scaling), damping, geometry, levels, rates,
-                            pulse_width_s, label, info)
+                            pulse_width_s=pulse_width_s, label=label, info=info, act_grid=act_grid,
+                            effective_levels=eff)

@@ -159,35 +159,53 @@ def phase_durations(table: pd.DataFrame, start_s: float) -> dict:
     return out
 
 
-def _crossings(x: np.ndarray, thr: float, up: bool) -> np.ndarray:
-    a, b = x[:-1], x[1:]
-    return np.flatnonzero((a < thr) & (b >= thr)) + 1 if up else np.flatnonzero((a >= thr) & (b < thr)) + 1
-
-
-def _delays(t, command, force, start_s) -> dict:
-    """Median delay (s) from every command rise / fall (mid-level crossing) to the force's 50 % crossing
-    (between its 5th and 95th percentile after start_s) in the same direction."""
+def activation_delays(t: np.ndarray, command: np.ndarray, effective: np.ndarray, start_s: float) -> dict:
+    """How long after each switch of the extensor command the muscle's effective activation (its
+    activation as a Table 2.5 level, :meth:`HillExtensorSpec.effective_level`) is half-way from the old
+    to the new level (linear interpolation between samples): median over the rises (onsets) and the
+    falls (ends) after ``start_s``.  The linear muscle has no activation dynamics (its activation *is*
+    the command), so these are the times by which activation must start and end earlier to act when the
+    linear model's does (section 2.5.3).  A switch whose half-way point is not reached before the next
+    switch counts in ``*_missed``."""
     sel = t >= start_s
-    lo, hi = np.percentile(command[sel], [1, 99])
-    out = {"rise_delay_s": float("nan"), "fall_delay_s": float("nan"), "rise_n": 0, "fall_n": 0}
-    if not hi > lo:
+    span = np.percentile(command[sel], 99) - np.percentile(command[sel], 1) if sel.any() else 0.0
+    out = {}
+    for key in ("rise", "fall"):
+        out.update({f"{key}_delay_s": float("nan"), f"{key}_n": 0, f"{key}_missed": 0})
+    if not span > 0:
         return out
-    flo, fhi = np.percentile(force[sel], [5, 95])
-    cmid, fmid = 0.5 * (lo + hi), 0.5 * (flo + fhi)
-    for key, up in (("rise", True), ("fall", False)):
-        c = _crossings(command, cmid, up)
-        f = _crossings(force, fmid, up)
-        c = c[t[c] >= start_s]
-        d = []
-        for i, ci in enumerate(c):
-            nxt = c[i + 1] if i + 1 < c.size else t.size
-            fi = f[(f >= ci) & (f < nxt)]
-            if fi.size:
-                d.append(t[fi[0]] - t[ci])
-        if d:
-            out[f"{key}_delay_s"] = float(np.median(d))
-            out[f"{key}_n"] = len(d)
+    jumps = np.flatnonzero(np.abs(np.diff(command)) > 0.5 * span) + 1
+    jumps = jumps[t[jumps] >= start_s]
+    delays = {"rise": [], "fall": []}
+    missed = {"rise": 0, "fall": 0}
+    for k, i in enumerate(jumps):
+        old, new = command[i - 1], command[i]
+        key = "rise" if new > old else "fall"
+        mid = 0.5 * (old + new)
+        end = jumps[k + 1] if k + 1 < jumps.size else t.size
+        seg = effective[i - 1:end] - mid
+        hit = np.flatnonzero(seg >= 0) if key == "rise" else np.flatnonzero(seg <= 0)
+        if hit.size == 0 or hit[0] == 0:
+            missed[key] += 1
+            continue
+        j = i - 1 + hit[0]
+        y0, y1 = effective[j - 1] - mid, effective[j] - mid
+        tc = t[j - 1] + (t[j] - t[j - 1]) * (y0 / (y0 - y1) if y0 != y1 else 1.0)
+        delays[key].append(tc - t[i - 1])  # the command switched within (t[i-1], t[i]]; its sample is t[i]
+    for key in ("rise", "fall"):
+        if delays[key]:
+            out[f"{key}_delay_s"] = float(np.median(delays[key]))
+        out[f"{key}_n"] = len(delays[key])
+        out[f"{key}_missed"] = missed[key]
     return out
+
+
+def timing(table: pd.DataFrame, start_s: float) -> dict:
+    """Activation delays of a Hill-extensor run (NaN for a linear run: its delay is 0 by definition)."""
+    if "ext_effective_level" not in table:
+        return {"rise_delay_s": 0.0, "fall_delay_s": 0.0}
+    return activation_delays(table["time_s"].to_numpy(float), table["act_ext"].to_numpy(float),
+                             table["ext_effective_level"].to_numpy(float), start_s)
 
 
 def linear_extensor_force(table: pd.DataFrame, ext: MuscleSpec) -> np.ndarray:
@@ -197,28 +215,24 @@ def linear_extensor_force(table: pd.DataFrame, ext: MuscleSpec) -> np.ndarray:
     return np.asarray(ext.force(table["act_ext"].to_numpy(float), g, np.gradient(g, t)), float)
 
 
-def timing(table: pd.DataFrame, start_s: float, linear_ext: MuscleSpec | None = None) -> dict:
-    """Force (and activation) delays after the extensor command's rise and fall."""
-    t = table["time_s"].to_numpy(float)
-    cmd = table["act_ext"].to_numpy(float)
-    if "ext_force_mN" in table:
-        d = _delays(t, cmd, table["ext_force_mN"].to_numpy(float), start_s)
-        a = _delays(t, cmd, table["ext_activation"].to_numpy(float), start_s)
-        d.update({f"activation_{k}": v for k, v in a.items() if k.endswith("_s")})
-        return d
-    return _delays(t, cmd, linear_extensor_force(table, linear_ext), start_s)
-
-
 def run_summary(res: simulate.RunResult, condition: str, duration_s: float, start_s: float, crit: dict,
                 linear_ext: MuscleSpec | None = None) -> dict:
     s = analysis.summary(res.transitions, condition, duration_s, start_s=start_s)
     row = {k: s[k] for k in ("cycles", "period_mean_s", "period_cv", "conformity", "coordination",
                              "strict_conformity")}
     row.update(phase_durations(res.table, start_s))
-    row.update(timing(res.table, start_s, linear_ext))
+    row.update(timing(res.table, start_s))
     row["meets_stepping_criteria"] = analysis.meets_criteria(s, crit["min_cycles"], crit["max_period_cv"],
                                                              crit["min_conformity"])
     return row
+
+
+def scaled_criteria(crit: dict, duration_s: float, reference_duration_s: float) -> dict:
+    """The stepping criteria for a run of ``duration_s``: min_cycles scaled from the reference duration
+    (20 cycles in 30 s -> 8 in 12 s)."""
+    out = dict(crit)
+    out["min_cycles"] = int(math.ceil(crit["min_cycles"] * duration_s / reference_duration_s - 1e-9))
+    return out
 
 
 def _run_cfg(section: dict, condition: str, duration_s: float, timestep_s: float | None = None,
@@ -254,10 +268,13 @@ def run_animal(config: dict, animal: str, params_paths: dict, paradigm_paths: di
     for cond in hs["conditions"]:
         for conf in wanted:
             spec = extensor_spec(hs, cond, confs[conf], damping, rest_len, f"{animal}/{conf}", section.get("model"))
-            dts = [None, float(section["timestep_s"]) / 2] if conf in hs["half_dt_configurations"] else [None]
+            full = conf in hs["half_dt_configurations"]
+            dts = [None, float(section["timestep_s"]) / 2] if full else [None]
+            d_s = dur if full else float(hs["configuration_duration_s"])
+            crit_d = scaled_criteria(crit, d_s, float(section["duration_s"]))
             for dt in dts:
                 c0 = time.process_time()
-                res = simulate.run(_run_cfg(section, cond, dur, dt, spec))
+                res = simulate.run(_run_cfg(section, cond, d_s, dt, spec))
                 row = dict(animal=animal, configuration=conf, condition=cond,
                            timestep_s=dt or float(section["timestep_s"]),
                            ad_source=ad_source.get(animal, "chapter-5 mean"), tau_s=spec.tau_s,
@@ -265,7 +282,8 @@ def run_animal(config: dict, animal: str, params_paths: dict, paradigm_paths: di
                            rate_low_level_hz=float(spec.rate(hs["report_levels"][0])),
                            rate_high_level_hz=float(spec.rate(hs["report_levels"][1])),
                            saturation_level=spec.info["saturation_level"])
-                row.update(run_summary(res, cond, dur, start_s, crit))
+                row["duration_s"] = d_s
+                row.update(run_summary(res, cond, d_s, start_s, crit_d))
                 row["cpu_s"] = time.process_time() - c0
                 rows.append(row)
                 if log:
@@ -318,7 +336,7 @@ def run_linear(config: dict, out: dict, log=None):
         for dt in (None, float(section["timestep_s"]) / 2):
             res = simulate.run(_run_cfg(section, cond, dur, dt))
             row = dict(animal="linear", configuration="linear", condition=cond,
-                       timestep_s=dt or float(section["timestep_s"]))
+                       timestep_s=dt or float(section["timestep_s"]), duration_s=dur)
             row.update(run_summary(res, cond, dur, start_s, crit, linear_ext=ext))
             rows.append(row)
             if dt is None:
@@ -370,7 +388,8 @@ def summarize(config: dict, animal_runs: list[str], linear_runs: str, rob_paths:
     main["start_earlier_s"] = main["rise_delay_s"] - main["condition"].map(lin_t["rise_delay_s"])
     main["end_earlier_s"] = main["fall_delay_s"] - main["condition"].map(lin_t["fall_delay_s"])
     main["period_vs_linear"] = main["period_mean_s"] / main["condition"].map(lin_t["period_mean_s"])
-    main["stable"] = main["meets_stepping_criteria"].astype(bool) & main["converged"].fillna(False).astype(bool)
+    # stable: the stepping criteria and (where a dt/2 run exists) the dt/2 convergence
+    main["stable"] = main["meets_stepping_criteria"].astype(bool) & main["converged"].astype(object).fillna(True).astype(bool)
     main = main.sort_values(["condition", "configuration", "animal"], kind="stable").reset_index(drop=True)
     write_tsv(main, out["table"])
     # done-when: individual models, sideways
@@ -411,3 +430,23 @@ def summarize(config: dict, animal_runs: list[str], linear_runs: str, rob_paths:
 def write_info(path, **kw):
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     Path(path).write_text(json.dumps(kw, indent=1, sort_keys=True) + "\n")
+
+
+def video(config: dict, animal: str, params_paths: dict, paradigm_paths: dict, raw_folder, out_mp4, log=None):
+    """Video of the middle leg sideways driven by the animal's individual fitted extensor."""
+    from insectmodel.simulation.pipeline import damping_of
+    from insectmodel.simulation.pipeline import settings as sim_settings
+    from insectmodel.stepping import render
+
+    hs = settings(config)
+    section = config["stepping"]
+    models, _, sim_animals = load_models(params_paths, paradigm_paths, log)
+    model = configurations(models, sim_animals, animal)["muscle_specific"]
+    cond = "middle_sideways"
+    spec = extensor_spec(hs, cond, model, damping_of(sim_settings(config)), rest_length_mm(config, raw_folder),
+                         f"{animal}/muscle_specific", section.get("model"))
+    v = section["video"]
+    dur = float(hs["video"]["duration_s"])
+    return render.render_video(_run_cfg(section, cond, dur, extensor=spec), out_mp4, duration_s=dur,
+                               fps=int(v["fps"]), width=int(v["width"]), height=int(v["height"]),
+                               camera=str(v["camera"]))

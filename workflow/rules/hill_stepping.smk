@@ -1,0 +1,137 @@
+# Stage: muscle-driven stepping (issue 15). The fitted extensor of every valid animal (chapters 3-5) is
+# the FT extensor of the chapter-2 middle leg. Library: insectmodel.stepping.hill_pipeline.
+# Per valid animal: its configurations x conditions (individual model also at dt/2 and under noise);
+# once: the all-averaged configuration and the linear-muscle references; pooled tables, figures, video.
+
+HILL = config["hill_stepping"]
+HILL_DIR = RESULTS / "hill_stepping"
+
+
+def hill_param_animals(animal=None):
+    """Animals whose parameters.tsv a job reads: the chapter-5 animals (for the means) and the animal."""
+    sims = simulation_animals()
+    return sims + ([animal] if animal and animal not in sims else [])
+
+
+def hill_figure_animal(*_):
+    valid = valid_animals()
+    a = str(HILL.get("figure_animal", ""))
+    return a if a in valid else (valid[0] if valid else a)
+
+
+def _hill_animal(wc):
+    """The job's animal: its wildcard, or (pooled video) the figure animal."""
+    return getattr(wc, "animal", None) or hill_figure_animal()
+
+
+HILL_MODEL_INPUTS = dict(
+    raw=lambda wc: raw_files_of(_hill_animal(wc)),
+    params=lambda wc: [str(RESULTS / "fits" / a / "parameters.tsv") for a in hill_param_animals(_hill_animal(wc))],
+    paradigms=per_simulation_animal(str(SIM / "{animal}" / "activation_paradigms.tsv")),
+)
+HILL_MODEL_PARAMS = dict(
+    animal=_hill_animal,
+    param_animals=lambda wc: hill_param_animals(_hill_animal(wc)),
+    sim_animals=simulation_animals,
+    folder=lambda wc: str(RAW / _hill_animal(wc)),
+)
+
+
+rule hill_stepping_animal:
+    input:
+        **HILL_MODEL_INPUTS,
+    output:
+        runs=HILL_DIR / "{animal}" / "runs.tsv",
+        trajectory=HILL_DIR / "{animal}" / "trajectory.tsv",
+        robustness=HILL_DIR / "{animal}" / "robustness.tsv",
+    log:
+        "logs/hill_stepping/{animal}.log",
+    params:
+        **HILL_MODEL_PARAMS,
+    conda:
+        ENV
+    script:
+        "../scripts/hill_stepping_animal.py"
+
+
+rule hill_stepping_population:
+    input:
+        params=lambda wc: [str(RESULTS / "fits" / a / "parameters.tsv") for a in hill_param_animals()],
+        paradigms=per_simulation_animal(str(SIM / "{animal}" / "activation_paradigms.tsv")),
+    output:
+        runs=HILL_DIR / "population" / "runs.tsv",
+    log:
+        "logs/hill_stepping/population.log",
+    params:
+        animal="population",
+        param_animals=lambda wc: hill_param_animals(),
+        sim_animals=simulation_animals,
+        folder="",
+    conda:
+        ENV
+    script:
+        "../scripts/hill_stepping_animal.py"
+
+
+rule hill_stepping_linear:
+    output:
+        runs=HILL_DIR / "linear" / "runs.tsv",
+        trajectory=HILL_DIR / "linear" / "trajectory.tsv",
+        robustness=HILL_DIR / "linear" / "robustness.tsv",
+    log:
+        "logs/hill_stepping/linear.log",
+    conda:
+        ENV
+    script:
+        "../scripts/hill_stepping_linear.py"
+
+
+HILL_OUT = {
+    "table": RESULTS / "tables" / "hill_stepping.tsv",
+    "criteria": RESULTS / "tables" / "hill_stepping_criteria.tsv",
+    "timing": RESULTS / "tables" / "hill_stepping_timing.tsv",
+    "robustness": RESULTS / "tables" / "hill_stepping_robustness.tsv",
+    "tolerance": RESULTS / "tables" / "hill_stepping_tolerance.tsv",
+    "kinematics": RESULTS / "figures" / "hill_stepping_kinematics.png",
+    "period_robustness": RESULTS / "figures" / "hill_stepping_period_robustness.png",
+}
+
+
+rule hill_stepping_summary:
+    input:
+        runs=per_valid_animal(str(HILL_DIR / "{animal}" / "runs.tsv")),
+        trajectory=per_valid_animal(str(HILL_DIR / "{animal}" / "trajectory.tsv")),
+        robustness=per_valid_animal(str(HILL_DIR / "{animal}" / "robustness.tsv")),
+        population=HILL_DIR / "population" / "runs.tsv",
+        linear_runs=HILL_DIR / "linear" / "runs.tsv",
+        linear_trajectory=HILL_DIR / "linear" / "trajectory.tsv",
+        linear_robustness=HILL_DIR / "linear" / "robustness.tsv",
+    output:
+        **{k: str(v) for k, v in HILL_OUT.items()},
+    log:
+        "logs/hill_stepping/summary.log",
+    params:
+        animals=valid_animals,
+    conda:
+        ENV
+    script:
+        "../scripts/hill_stepping_summary.py"
+
+
+rule hill_stepping_video:
+    input:
+        **HILL_MODEL_INPUTS,
+    output:
+        video=RESULTS / "figures" / "hill_stepping_video.mp4",
+    log:
+        "logs/hill_stepping/video.log",
+    params:
+        **HILL_MODEL_PARAMS,
+    conda:
+        ENV
+    script:
+        "../scripts/hill_stepping_video.py"
+
+
+ALL_TARGETS.append(str(HILL_OUT["table"]))
+ALL_TARGETS.append(str(RESULTS / "figures" / "hill_stepping_video.mp4"))
