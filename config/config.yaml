@@ -147,8 +147,8 @@ hill_stepping:
     duration_s: 12.0
     seeds: [11]                      # opt-in: more seeds / levels
     levels:
-      angle: [0.0, 0.05, 0.1]
-      activation: [0.0, 0.5, 1.0]
+      angle: [0.0, 0.01, 0.02, 0.05]
+      activation: [0.0, 0.5, 1.0, 2.0]
   figure_animal: A                   # Fig 2.2-style kinematics and the video (first valid animal if absent)
   figure_window_s: [10.0, 13.0]
   video: {duration_s: 3.0}

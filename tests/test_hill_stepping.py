@@ -2,6 +2,7 @@
 from dataclasses import replace
 
 import numpy as np
+import pandas as pd
 import pytest
 import yaml
 
@@ -131,3 +132,43 @@ def test_hill_extensor_drives_the_leg_and_replaces_the_linear_actuator():
     # without the plug-in the same config is the linear model (act_ext is the command, no hill columns)
     lin = simulate.run(replace(cfg, extensor=None, duration_s=0.5))
     assert "ext_force_mN" not in lin.table
+
+
+def test_activation_delays_of_a_first_order_lag():
+    """A command square wave through a first-order lag of tau: the half-way time is tau ln 2 (rise and fall)."""
+    tau = 0.04
+    t = np.arange(0.0, 4.0, 0.005)
+    cmd = np.where((t % 0.8) < 0.4, 0.1, 0.95)
+    eff = np.empty_like(cmd)
+    eff[0] = cmd[0]
+    for k in range(1, t.size):  # exact response to the command held over (t[k-1], t[k]] at its new value
+        eff[k] = cmd[k] + (eff[k - 1] - cmd[k]) * np.exp(-(t[k] - t[k - 1]) / tau)
+    d = hill_pipeline.activation_delays(t, cmd, eff, 0.5)
+    assert d["rise_n"] >= 4 and d["fall_n"] >= 4 and d["rise_missed"] == d["fall_missed"] == 0
+    # the switch happened within the sample interval before its sample: delay resolution is one sample
+    assert d["rise_delay_s"] == pytest.approx(tau * np.log(2), abs=0.005)
+    assert d["fall_delay_s"] == pytest.approx(tau * np.log(2), abs=0.005)
+    # a muscle too weak to reach half-way: the switch is counted as missed, not as a delay
+    d2 = hill_pipeline.activation_delays(t, cmd, np.minimum(eff, 0.3), 0.5)
+    assert d2["rise_missed"] >= 4 and np.isnan(d2["rise_delay_s"])
+
+
+def test_animal_without_chapter5_dynamics_gets_the_mean_and_is_flagged(tmp_path):
+    rows = {}
+    for a in ("A", "B", "J"):
+        h = HillParameters.from_table_4_1(a)
+        p = tmp_path / f"{a}_parameters.tsv"
+        pd.DataFrame({"parameter": list(h.to_dict()), "value": list(h.to_dict().values())}).to_csv(p, sep="\t", index=False)
+        rows[a] = str(p)
+    par = {}
+    for a, tau in (("A", 0.05), ("B", 0.025)):
+        p = tmp_path / f"{a}_par.tsv"
+        p.write_text("paradigm\ttau_s\tscaling\nIM_all\t0.04\t5\nIT_phys\t%g\t4\n" % tau)
+        par[a] = str(p)
+    models, source, sims = hill_pipeline.load_models(rows, par)
+    assert sims == ["A", "B"]
+    assert source["J"].startswith("chapter-5 mean") and source["A"].startswith("own")
+    assert models["J"].ad.tau_it_s == pytest.approx(1 / np.mean([1 / 0.05, 1 / 0.025]))  # rates averaged
+    conf = hill_pipeline.configurations(models, sims, "J")
+    assert conf["fmax_specific"].hill.Fmax == pytest.approx(models["J"].hill.Fmax)
+    assert conf["fmax_averaged"].hill.Fmax == pytest.approx((models["A"].hill.Fmax + models["B"].hill.Fmax) / 2)

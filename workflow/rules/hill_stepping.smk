@@ -92,6 +92,7 @@ HILL_OUT = {
     "timing": RESULTS / "tables" / "hill_stepping_timing.tsv",
     "robustness": RESULTS / "tables" / "hill_stepping_robustness.tsv",
     "tolerance": RESULTS / "tables" / "hill_stepping_tolerance.tsv",
+    "motor_rates": RESULTS / "tables" / "hill_stepping_motor_rates.tsv",
     "kinematics": RESULTS / "figures" / "hill_stepping_kinematics.png",
     "period_robustness": RESULTS / "figures" / "hill_stepping_period_robustness.png",
 }
@@ -106,12 +107,14 @@ rule hill_stepping_summary:
         linear_runs=HILL_DIR / "linear" / "runs.tsv",
         linear_trajectory=HILL_DIR / "linear" / "trajectory.tsv",
         linear_robustness=HILL_DIR / "linear" / "robustness.tsv",
+        patterns=lambda wc: [str(p) for a in simulation_animals() for p in sorted((RAW / a / "patterns").glob("physiological_*.csv"))],
     output:
         **{k: str(v) for k, v in HILL_OUT.items()},
     log:
         "logs/hill_stepping/summary.log",
     params:
         animals=valid_animals,
+        pattern_animals=lambda wc: [a for a in simulation_animals() for p in sorted((RAW / a / "patterns").glob("physiological_*.csv"))],
     conda:
         ENV
     script:

@@ -450,3 +450,24 @@ def video(config: dict, animal: str, params_paths: dict, paradigm_paths: dict, r
     return render.render_video(_run_cfg(section, cond, dur, extensor=spec), out_mp4, duration_s=dur,
                                fps=int(v["fps"]), width=int(v["width"]), height=int(v["height"]),
                                camera=str(v["camera"]))
+
+
+def motor_rates(pattern_files: dict[str, list[str]]) -> pd.DataFrame:
+    """Instantaneous firing rates (1 / inter-spike interval, Hz) of the physiological stimulation patterns
+    (chapter 5: extensor motor neuron firing recorded during sideways stepping, Hooper et al. 2006), per
+    animal and pattern: the physiological range the level -> rate mapping is compared with."""
+    rows = []
+    for animal, files in sorted(pattern_files.items()):
+        for f in sorted(files):
+            df = pd.read_csv(f)
+            if "spike_time_s" not in df:
+                raise ValueError(f"{f}: no column spike_time_s")
+            t = np.sort(df["spike_time_s"].to_numpy(float))
+            if t.size < 2:
+                raise ValueError(f"{f}: fewer than two spikes")
+            r = 1.0 / np.diff(t)
+            rows.append(dict(animal=animal, pattern=Path(f).stem, spikes=int(t.size), duration_s=float(t[-1] - t[0]),
+                             mean_rate_hz=float((t.size - 1) / (t[-1] - t[0])), median_rate_hz=float(np.median(r)),
+                             p10_rate_hz=float(np.percentile(r, 10)), p90_rate_hz=float(np.percentile(r, 90)),
+                             max_rate_hz=float(r.max())))
+    return pd.DataFrame(rows)
