@@ -17,7 +17,7 @@ def kinematics_figure(hill: pd.DataFrame, linear: pd.DataFrame, animal: str, con
     h = hill[(hill["condition"] == condition) & hill["time_s"].between(t0, t1)]
     lin = linear[(linear["condition"] == condition) & linear["time_s"].between(t0, t1)]
     rows = [
-        ("act_ext", "extensor level\n(Table 2.5)", None),
+        ("ext_level", "extensor level\n(Table 2.5)", "act_ext"),
         ("ext_rate_hz", "spike rate\n(Hz)", None),
         ("ext_activation", "activation\n(ch. 5)", None),
         ("ext_force_mN", "extensor\nforce (mN)", "ext_force_mN"),
@@ -31,8 +31,6 @@ def kinematics_figure(hill: pd.DataFrame, linear: pd.DataFrame, animal: str, con
     for ax, (col, label, lcol) in zip(axes, rows):
         if lcol is not None and lcol in lin:
             ax.plot(lin["time_s"], lin[lcol], color="0.65", lw=1.0, label="linear muscle (ch. 2)")
-        if col == "act_ext" and "act_ext" in lin:
-            ax.plot(lin["time_s"], lin["act_ext"], color="0.65", lw=1.0)
         ax.plot(h["time_s"], h[col], color="k", lw=1.0, label=f"fitted extensor of {animal}")
         ax.set_ylabel(label, fontsize=7)
         ax.tick_params(labelsize=7)
