@@ -192,7 +192,7 @@ class AttachedExtensor:
         self._rates = [float(r) for r in spec.rates_hz]
         self._n = len(self._rates)
         self._drive_per_hz = spec.scaling * spec.pulse_width_s
-        self.level = 0.0
+        self.level = -1.0  # no command yet
         self.rate = 0.0
         self.rows: list[tuple] = []
         self._loop_step = hk.loop_step
@@ -200,6 +200,8 @@ class AttachedExtensor:
     def command(self, acts):
         """Extensor level -> spike rate -> drive; the linear extensor actuator gets 0."""
         a = acts[EXT_INDEX]
+        if a == self.level:  # unchanged command (no activation noise, same state): nothing to recompute
+            return (acts[0], acts[1], acts[2], acts[3], acts[4], 0.0)
         x = a * self._inv_da
         i = int(x)
         r = self._rates
@@ -217,15 +219,15 @@ class AttachedExtensor:
 
     def record(self):
         ws, hk = self.ws, self.hk
-        a = ws[hk.WS_ACT]
-        self.rows.append((self.level, self.rate, a, float(self.spec.effective_level(a)), ws[hk.WS_FORCE],
-                          ws[hk.WS_LCE], ws[hk.WS_LMT]))
+        self.rows.append((self.level, self.rate, ws[hk.WS_ACT], ws[hk.WS_FORCE], ws[hk.WS_LCE], ws[hk.WS_LMT]))
 
     def finish(self, table: pd.DataFrame) -> pd.DataFrame:
         if int(self.ws[self.hk.WS_FAILED]):
             raise FloatingPointError(f"hill extensor {self.spec.label}: {int(self.ws[self.hk.WS_FAILED])} muscle "
                                      "steps did not converge")
-        arr = np.asarray(self.rows, float).reshape(-1, len(HILL_COLUMNS))[: len(table)]
+        arr = np.asarray(self.rows, float).reshape(-1, len(HILL_COLUMNS) - 1)[: len(table)]
+        eff = np.asarray(self.spec.effective_level(arr[:, 2]), float).reshape(-1, 1) * np.ones((len(arr), 1))
+        arr = np.hstack([arr[:, :3], eff, arr[:, 3:]])  # HILL_COLUMNS order
         out = table.copy()
         out["act_ext"] = arr[:, 0]  # the controller's level (the linear actuator itself got 0)
         for i, c in enumerate(HILL_COLUMNS):

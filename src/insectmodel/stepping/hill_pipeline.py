@@ -125,9 +125,13 @@ def extensor_spec(hs: dict, condition: str, model: MuscleModel, damping: Damping
 def benchmark_spec(condition: str, params_tsv=None, paradigms_tsv=None) -> hill_extensor.HillExtensorSpec:
     """Spec for benchmarks/bench_hill_stepping.py (fitted files if given, else Table 4.1 row A)."""
     if params_tsv:
-        from insectmodel.simulation.pipeline import activation_of, load_parameters
+        from insectmodel.simulation.pipeline import activation_of, load_models_with_fallback
 
-        hill = load_parameters(params_tsv)
+        # a failed fit's parameter: the mean of the other animals in the same results folder (as chapter 5)
+        params_tsv = Path(params_tsv)
+        others = {p.parent.name: str(p) for p in sorted(params_tsv.parent.parent.glob("*/parameters.tsv"))}
+        others[params_tsv.parent.name] = str(params_tsv)
+        hill = load_models_with_fallback(others)[0][params_tsv.parent.name]
         ad = activation_of(paradigms_tsv) if paradigms_tsv else ActivationDynamics(0.04, 5.0, 0.04, 5.0)
     else:
         hill, ad = HillParameters.from_table_4_1("A"), ActivationDynamics(0.04, 5.0, 0.04, 5.0)
