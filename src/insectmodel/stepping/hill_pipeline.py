@@ -288,11 +288,11 @@ def run_animal(config: dict, animal: str, params_paths: dict, paradigm_paths: di
                            saturation_level=spec.info["saturation_level"])
                 row["duration_s"] = d_s
                 row.update(run_summary(res, cond, d_s, start_s, crit_d))
-                row["cpu_s"] = time.process_time() - c0
-                rows.append(row)
+                rows.append(row)  # (CPU time only in the log: the table is byte-reproducible)
                 if log:
                     log.info("%s %s %s dt=%s: %d cycles, period %.4f s, CV %.3g, %.1f CPU s", animal, conf, cond,
-                             row["timestep_s"], row["cycles"], row["period_mean_s"], row["period_cv"], row["cpu_s"])
+                             row["timestep_s"], row["cycles"], row["period_mean_s"], row["period_cv"],
+                             time.process_time() - c0)
                 if dt is None and conf == hs["trajectory_configuration"] and out.get("trajectory"):
                     tb = res.table[["time_s", "state", "ground_contact", "gamma_deg", "beta_deg", "alpha_deg",
                                     "tarsus_x_mm", "tarsus_y_mm", "tarsus_z_mm", *hill_extensor.HILL_COLUMNS]]
