@@ -57,6 +57,7 @@ rule hill_stepping_linear:
 
 HILL_OUT = {
     "table": RESULTS / "tables" / "hill_stepping.tsv",
+    "answers": RESULTS / "tables" / "hill_stepping_answers.tsv",
     "criteria": RESULTS / "tables" / "hill_stepping_criteria.tsv",
     "timing": RESULTS / "tables" / "hill_stepping_timing.tsv",
     "robustness": RESULTS / "tables" / "hill_stepping_robustness.tsv",

@@ -157,7 +157,8 @@ REGISTRY: tuple[Item, ...] = (
     Item("musclestep_summary", "result", 2, "", "Stepping driven by the fitted Hill-type extensor: cycles, period, "
          "CV, conformity, stance/swing, dt/2 convergence and activation timing per animal x configuration x condition",
          "2.5.3, 6.1", "hill_stepping",
-         ("tables/hill_stepping_criteria.tsv", "tables/hill_stepping_timing.tsv", "tables/hill_stepping.tsv",
+         ("tables/hill_stepping_answers.tsv", "tables/hill_stepping_criteria.tsv", "tables/hill_stepping_timing.tsv",
+          "tables/hill_stepping.tsv",
           "tables/hill_stepping_motor_rates.tsv"),
          short_label="Muscle-driven stepping"),
     Item("musclestep_kinematics", "result", 2, "", "Kinematics with one animal's fitted extensor (Fig 2.2 style, "

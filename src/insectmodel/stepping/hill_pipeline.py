@@ -428,7 +428,42 @@ def summarize(config: dict, animal_runs: list[str], linear_runs: str, rob_paths:
     tol = pd.concat(tol, ignore_index=True)
     write_tsv(rob, out["robustness"])
     write_tsv(tol, out["tolerance"])
+    if out.get("answers"):
+        write_tsv(answers(main, tol, done), out["answers"])
     return main, tol
+
+
+def answers(main: pd.DataFrame, tol: pd.DataFrame, done: pd.DataFrame) -> pd.DataFrame:
+    """The issue's questions answered with the numbers of this run (individual models)."""
+    rows = []
+    d = done.iloc[0]
+    rows.append(dict(question="individual models stepping stably sideways (criteria + dt/2 convergence)",
+                     answer=f"{d['stable_animals']} of {d['animals']}" + (f"; not: {d['not_stable_list']}"
+                                                                          if d["not_stable_list"] else "")))
+    ind = main[main["configuration"] == "muscle_specific"]
+    for cond, g in ind.groupby("condition", sort=True):
+        for key, what in (("start_earlier_s", "start"), ("end_earlier_s", "end")):
+            v = 1e3 * g[key].dropna()
+            rows.append(dict(question=f"how much earlier must activation {what} ({cond})",
+                             answer=(f"median {v.median():.0f} ms (range {v.min():.0f}-{v.max():.0f} ms, "
+                                     f"{len(v)} of {len(g)} animals reach half-way)") if len(v) else "not reached"))
+        lin = main[(main["configuration"] == "linear") & (main["condition"] == cond)]
+        if not lin.empty:
+            ratio = g["period_mean_s"] / float(lin["period_mean_s"].iloc[0])
+            rows.append(dict(question=f"step period relative to the linear muscle ({cond})",
+                             answer=f"median {ratio.median():.2f} (range {ratio.min():.2f}-{ratio.max():.2f})"))
+    for (cond, noise), g in tol.groupby(["condition", "noise"], sort=True):
+        lin = g[g["animal"] == "linear"]
+        ind_t = g[g["animal"] != "linear"]
+        if lin.empty or ind_t.empty:
+            continue
+        ref = float(lin["tolerated_level"].iloc[0])
+        lv = ind_t["tolerated_level"].astype(float)
+        rows.append(dict(question=f"does the muscle model change the tolerated {noise} noise ({cond})?",
+                         answer=(f"linear muscle {ref:g}; fitted extensors: {int((lv == ref).sum())} same, "
+                                 f"{int((lv < ref).sum())} lower, {int((lv > ref).sum())} higher "
+                                 f"(levels {lv.min():g}-{lv.max():g}; seeds {int(g['seeds'].max())})")))
+    return pd.DataFrame(rows)
 
 
 def write_info(path, **kw):
