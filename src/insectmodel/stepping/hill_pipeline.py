@@ -40,6 +40,13 @@ def read_tsv(path) -> pd.DataFrame:
     return pd.read_csv(path, sep="\t")
 
 
+def read_tsv_or_empty(path) -> pd.DataFrame:
+    try:
+        return read_tsv(path)
+    except pd.errors.EmptyDataError:
+        return pd.DataFrame()
+
+
 # ----------------------------------------------------------------------------------------------
 # models
 
@@ -382,7 +389,8 @@ def summarize(config: dict, animal_runs: list[str], linear_runs: str, rob_paths:
     hs = settings(config)
     dt = float(section["timestep_s"])
     lim = float(section["criteria"]["max_half_dt_change"])
-    runs = pd.concat([read_tsv(p) for p in animal_runs], ignore_index=True)
+    # a job with no configuration to run (e.g. all_averaged not configured) wrote an empty table
+    runs = pd.concat([t for t in (read_tsv_or_empty(p) for p in animal_runs) if not t.empty], ignore_index=True)
     lin = read_tsv(linear_runs)
     conv = convergence(pd.concat([runs, lin], ignore_index=True), dt, lim)
     main = pd.concat([runs, lin], ignore_index=True)
