@@ -1,0 +1,110 @@
+# Stage: muscle-driven stepping (issue 15). The fitted extensor of every valid animal (chapters 3-5) is
+# the FT extensor of the chapter-2 middle leg. Library: insectmodel.stepping.hill_pipeline.
+# Per valid animal: its configurations x conditions (individual model also at dt/2 and under noise);
+# once: the all-averaged configuration and the linear-muscle references; pooled tables, figures, video.
+
+include: "hill_stepping_helpers.smk"
+
+
+rule hill_stepping_animal:
+    input:
+        **HILL_MODEL_INPUTS,
+    output:
+        runs=HILL_DIR / "{animal}" / "runs.tsv",
+        trajectory=HILL_DIR / "{animal}" / "trajectory.tsv",
+        robustness=HILL_DIR / "{animal}" / "robustness.tsv",
+    log:
+        "logs/hill_stepping/{animal}.log",
+    params:
+        **HILL_MODEL_PARAMS,
+    conda:
+        ENV
+    script:
+        "../scripts/hill_stepping_animal.py"
+
+
+rule hill_stepping_population:
+    input:
+        params=lambda wc: [str(RESULTS / "fits" / a / "parameters.tsv") for a in hill_param_animals()],
+        paradigms=per_simulation_animal(str(SIM / "{animal}" / "activation_paradigms.tsv")),
+    output:
+        runs=HILL_DIR / "population" / "runs.tsv",
+    log:
+        "logs/hill_stepping/population.log",
+    params:
+        animal="population",
+        param_animals=lambda wc: hill_param_animals(),
+        sim_animals=simulation_animals,
+        folder="",
+    conda:
+        ENV
+    script:
+        "../scripts/hill_stepping_animal.py"
+
+
+rule hill_stepping_linear:
+    output:
+        runs=HILL_DIR / "linear" / "runs.tsv",
+        trajectory=HILL_DIR / "linear" / "trajectory.tsv",
+        robustness=HILL_DIR / "linear" / "robustness.tsv",
+    log:
+        "logs/hill_stepping/linear.log",
+    conda:
+        ENV
+    script:
+        "../scripts/hill_stepping_linear.py"
+
+
+HILL_OUT = {
+    "table": RESULTS / "tables" / "hill_stepping.tsv",
+    "answers": RESULTS / "tables" / "hill_stepping_answers.tsv",
+    "criteria": RESULTS / "tables" / "hill_stepping_criteria.tsv",
+    "timing": RESULTS / "tables" / "hill_stepping_timing.tsv",
+    "robustness": RESULTS / "tables" / "hill_stepping_robustness.tsv",
+    "tolerance": RESULTS / "tables" / "hill_stepping_tolerance.tsv",
+    "motor_rates": RESULTS / "tables" / "hill_stepping_motor_rates.tsv",
+    "kinematics": RESULTS / "figures" / "hill_stepping_kinematics.png",
+    "period_robustness": RESULTS / "figures" / "hill_stepping_period_robustness.png",
+}
+
+
+rule hill_stepping_summary:
+    input:
+        runs=per_valid_animal(str(HILL_DIR / "{animal}" / "runs.tsv")),
+        trajectory=per_valid_animal(str(HILL_DIR / "{animal}" / "trajectory.tsv")),
+        robustness=per_valid_animal(str(HILL_DIR / "{animal}" / "robustness.tsv")),
+        population=HILL_DIR / "population" / "runs.tsv",
+        linear_runs=HILL_DIR / "linear" / "runs.tsv",
+        linear_trajectory=HILL_DIR / "linear" / "trajectory.tsv",
+        linear_robustness=HILL_DIR / "linear" / "robustness.tsv",
+        patterns=lambda wc: [str(p) for a in simulation_animals() for p in sorted((RAW / a / "patterns").glob("physiological_*.csv"))],
+    output:
+        **{k: str(v) for k, v in HILL_OUT.items()},
+    log:
+        "logs/hill_stepping/summary.log",
+    params:
+        animals=valid_animals,
+        pattern_animals=lambda wc: [a for a in simulation_animals() for p in sorted((RAW / a / "patterns").glob("physiological_*.csv"))],
+    conda:
+        ENV
+    script:
+        "../scripts/hill_stepping_summary.py"
+
+
+rule hill_stepping_video:
+    input:
+        **HILL_MODEL_INPUTS,
+    output:
+        video=RESULTS / "figures" / "hill_stepping_video.mp4",
+    log:
+        "logs/hill_stepping/video.log",
+    params:
+        **HILL_MODEL_PARAMS,
+    conda:
+        ENV
+    script:
+        "../scripts/hill_stepping_video.py"
+
+
+ALL_TARGETS.append(str(HILL_OUT["table"]))
+ALL_TARGETS.append(str(RESULTS / "figures" / "hill_stepping_video.mp4"))
