@@ -79,14 +79,15 @@ def slurm(tmp_path_factory):
 
 
 def _workdir(root: Path) -> Path:
-    """A run directory with the workflow, the config and the two animals' raw data (symlinks) and the
-    small config: both runs see the same relative paths, so their outputs can be compared byte for byte."""
+    """A run directory with the workflow and the config (symlinks), copies of the two animals' raw data
+    (validation refuses symlinked animal folders) and the small config: both runs see the same relative
+    paths, so their outputs can be compared byte for byte."""
     root.mkdir(parents=True)
     for name in ("Snakefile", "workflow", "config", "src"):
         (root / name).symlink_to(REPO / name)
     (root / "raw_data").mkdir()
     for a in ANIMALS:
-        (root / "raw_data" / a).symlink_to(REPO / "raw_data" / a)
+        shutil.copytree(REPO / "raw_data" / a, root / "raw_data" / a)
     (root / "small.yaml").write_text(yaml.safe_dump(SMALL_CONFIG))
     return root
 
