@@ -11,6 +11,10 @@ rule fit_animal:
         parameters=RESULTS / "fits" / "{animal}" / "parameters.tsv",
         quality=RESULTS / "fits" / "{animal}" / "quality.tsv",
         intermediate=RESULTS / "fits" / "{animal}" / "intermediate.tsv",
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/fits/{animal}.log",
     benchmark:

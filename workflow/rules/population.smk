@@ -20,6 +20,10 @@ rule population_tables:
                         category="Chapter 4"),
         weak=RESULTS / "tables" / "weak_correlations_4_4_1.tsv",
         animals=RESULTS / "tables" / "population_animals.tsv",
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/population/tables.log",
     benchmark:
@@ -39,6 +43,10 @@ rule chapter_3_figures:
         intermediate=RESULTS / "fits" / EXAMPLE_ANIMAL / "intermediate.tsv",
     output:
         **_fig_outputs(FIGS_3, 3),
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/population/chapter_3_figures.log",
     benchmark:
@@ -57,6 +65,10 @@ rule chapter_4_figures:
         points=per_valid_animal(str(RESULTS / "extraction" / "{animal}" / "points.tsv")),
     output:
         **_fig_outputs(FIGS_4, 4),
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/population/chapter_4_figures.log",
     benchmark:
@@ -88,6 +100,10 @@ rule ideal_fit_animal:
         points=RESULTS / "ideal" / "{animal}" / "points.tsv",
         parameters=RESULTS / "ideal" / "{animal}" / "parameters.tsv",
         quality=RESULTS / "ideal" / "{animal}" / "quality.tsv",
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/population/ideal_fit_{animal}.log",
     benchmark:
@@ -110,6 +126,10 @@ rule recovery_table:
         summary=report(RESULTS / "tables" / "recovery_summary.tsv", caption="../report/recovery.rst",
                        category="Chapter 4"),
         spearman=RESULTS / "tables" / "spearman_recovery.tsv",
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/population/recovery.log",
     benchmark:

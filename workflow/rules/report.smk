@@ -19,6 +19,10 @@ rule report_schematics:
             for key in REPORT_SCHEMATICS
         },
         **{f"{key}_svg": str(RESULTS / "figures" / f"{key}.svg") for key in REPORT_SCHEMATICS},
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/report/schematics.log",
     benchmark:
@@ -34,6 +38,10 @@ rule report_animal_traces:
         animal_raw_files,
     output:
         directory(RESULTS / "report" / "{animal}" / "raw_traces"),
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/report/{animal}_traces.log",
     benchmark:
@@ -53,6 +61,10 @@ rule report_animal_page:
     output:
         page=REPORTS / "animals" / "{animal}.html",
         assets=directory(REPORTS / "animals" / "{animal}_files"),
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/report/{animal}_page.log",
     benchmark:
@@ -74,6 +86,10 @@ rule report_index:
     output:
         index=REPORTS / "index.html",
         assets=directory(REPORTS / "assets"),
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/report/index.log",
     benchmark:

@@ -23,6 +23,10 @@ rule simulation_activation:
     output:
         trials=SIM / "{animal}" / "activation_trials.tsv",
         paradigms=SIM / "{animal}" / "activation_paradigms.tsv",
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/simulation/{animal}_activation.log",
     benchmark:
@@ -45,6 +49,10 @@ rule simulation_models:
     output:
         **{k: str(SIM / "{animal}" / v) for k, v in SIM_ANIMAL_FILES.items()},
         **{f"{k}_svg": str(SIM / "{animal}" / v[:-4]) + ".svg" for k, v in SIM_ANIMAL_FILES.items() if v.endswith(".png")},
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/simulation/{animal}_models.log",
     benchmark:
@@ -83,6 +91,10 @@ rule simulation_summary:
         **{k: report(str(v), caption=f"../report/simulation_{k}.rst", category="Chapter 5")
            for k, v in SIM_SUMMARY_FIGS.items()},
         **{f"{k}_svg": str(v.with_suffix(".svg")) for k, v in SIM_SUMMARY_FIGS.items()},
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/simulation/summary.log",
     benchmark:

@@ -23,6 +23,10 @@ rule stepping_run:
         run=STEP_DIR / "{condition}" / "run.tsv",
         transitions=STEP_DIR / "{condition}" / "transitions.tsv",
         info=STEP_DIR / "{condition}" / "run_info.json",
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/stepping/{condition}_run.log",
     benchmark:
@@ -40,6 +44,10 @@ rule stepping_run_half_dt:
     output:
         transitions=STEP_DIR / "{condition}" / "half_dt_transitions.tsv",
         info=STEP_DIR / "{condition}" / "half_dt_run_info.json",
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/stepping/{condition}_run_half_dt.log",
     benchmark:
@@ -57,6 +65,10 @@ rule stepping_run_quarter_dt:
     output:
         transitions=STEP_DIR / "{condition}" / "quarter_dt_transitions.tsv",
         info=STEP_DIR / "{condition}" / "quarter_dt_run_info.json",
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/stepping/{condition}_run_quarter_dt.log",
     benchmark:
@@ -87,6 +99,10 @@ rule stepping_figure:
         svg=RESULTS / "figures" / "{fig}.svg",
     wildcard_constraints:
         fig="fig_2_[2-5]",
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/stepping/{fig}.log",
     benchmark:
@@ -108,6 +124,10 @@ rule stepping_state_table:
                subcategory="State sequences"),
     wildcard_constraints:
         table="table_2_(6|8|10|12)",
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/stepping/{table}.log",
     benchmark:
@@ -124,6 +144,10 @@ rule stepping_table_2_1:
     output:
         report(RESULTS / "tables" / "table_2_1.tsv", caption="../report/table_2_1.rst", category="Chapter 2",
                subcategory="Body model"),
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/stepping/table_2_1.log",
     benchmark:
@@ -149,6 +173,10 @@ rule stepping_summary:
     output:
         report(RESULTS / "tables" / "stepping_summary.tsv", caption="../report/stepping_summary.rst",
                category="Chapter 2", subcategory="Stepping summary"),
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/stepping/summary.log",
     benchmark:
@@ -170,6 +198,10 @@ rule stepping_robustness:
         figure=report(RESULTS / "figures" / "stepping_robustness.png", caption="../report/stepping_robustness.rst",
                       category="Chapter 2", subcategory="Robustness"),
         figure_svg=RESULTS / "figures" / "stepping_robustness.svg",
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=3,
     log:
         "logs/stepping/robustness.log",
     benchmark:
@@ -186,6 +218,10 @@ rule stepping_video:
     output:
         report(STEP_DIR / "{condition}" / "video.mp4", caption="../report/stepping_video.rst", category="Chapter 2",
                subcategory="Videos"),
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/stepping/{condition}_video.log",
     benchmark:

@@ -7,6 +7,10 @@ checkpoint validate_animal:
     output:
         table=RESULTS / "validation" / "{animal}.tsv",
         status=RESULTS / "validation" / "{animal}.status.json",
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/validate/{animal}.log",
     benchmark:
@@ -24,6 +28,10 @@ rule validation_summary:
         expand(RESULTS / "validation" / "{animal}.status.json", animal=ANIMALS),
     output:
         RESULTS / "validation" / "summary.tsv",
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/validate/summary.log",
     benchmark:

@@ -13,12 +13,11 @@ VL_FIGS = ("fig_3_1", "fig_3_2", "fig_3_8", "fig_3_10", "fig_3_13")
 # Digest of the generator's code (the modules that the jobs import), not the files as inputs: input paths
 # outside the run directory differ once a finished run is moved or run with --directory elsewhere, and
 # made a copied run re-make every ideal animal; the digest is the same wherever the run lies.
-VL_CODE_SHA256 = hashlib.sha256(
-    b"".join(
-        p.name.encode() + b"\0" + p.read_bytes()
-        for p in sorted(Path(find_spec("insectmodel.virtual_lab").submodule_search_locations[0]).glob("*.py"))
-    )
-).hexdigest()
+_vl_code = hashlib.sha256()
+for _module in sorted(Path(find_spec("insectmodel.virtual_lab").submodule_search_locations[0]).glob("*.py")):
+    _vl_code.update(_module.name.encode())
+    _vl_code.update(_module.read_bytes())
+VL_CODE_SHA256 = _vl_code.hexdigest()
 
 
 rule virtual_lab_review:
@@ -38,6 +37,10 @@ rule virtual_lab_review:
         ],
         vector=[str(RESULTS / "figures" / f"{k}.svg") for k in VL_FIGS]
         + [str(RESULTS / "virtual_lab" / "review" / f"{p}.svg") for p in VL_PROTOCOLS],
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     log:
         "logs/virtual_lab/review.log",
     benchmark:
@@ -58,6 +61,10 @@ rule virtual_lab_ideal_animal:
         settings=VL["settings"],
     output:
         directory(RESULTS / "virtual_lab" / "ideal" / "{animal}"),
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=4,
     log:
         "logs/virtual_lab/ideal_{animal}.log",
     benchmark:

@@ -1,0 +1,100 @@
+"""The `.test` configuration: the whole workflow on two small virtual-lab animals, and what a finished run must
+keep: every rule ran with its benchmark record, a copy of the finished run elsewhere is complete (dry run: nothing
+to do), `snakemake --report` builds, and every PNG has its SVG twin."""
+
+from __future__ import annotations
+
+import csv
+import os
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from conftest import REPO
+
+TEST_DIR = REPO / ".test"
+GENERATED = ("results", "reports", "logs", ".snakemake")
+
+
+def snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    env = dict(os.environ, MPLBACKEND="Agg", MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(REPO / "Snakefile"), "--directory",
+                           str(workdir), *args], capture_output=True, text=True, env=env)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} in {workdir} failed ({proc.returncode}):\n"
+                             f"{proc.stdout[-5000:]}\n{proc.stderr[-5000:]}")
+    return proc
+
+
+@pytest.fixture(scope="module")
+def finished_run(tmp_path_factory) -> Path:
+    """.test copied to a temporary folder and run to the end (the whole default target)."""
+    run = tmp_path_factory.mktemp("dottest") / "project"
+    shutil.copytree(TEST_DIR, run, ignore=shutil.ignore_patterns(*GENERATED))
+    snakemake(run, "--cores", "2")
+    return run
+
+
+def rules_of_workflow() -> set[str]:
+    proc = snakemake(TEST_DIR, "--list-rules")
+    # one rule per line: its name, then its docstring in parentheses where it has one
+    names = {line.split()[0] for line in proc.stdout.splitlines() if line.strip()}
+    return names - {"all"}
+
+
+def test_the_test_config_is_small():
+    size = sum(p.stat().st_size for p in TEST_DIR.rglob("*") if p.is_file()
+               and not any(part in GENERATED for part in p.relative_to(TEST_DIR).parts))
+    assert size < 2_000_000, f".test holds {size / 1e6:.2f} MB of committed files (keep it below 2 MB)"
+    assert sorted(p.name for p in (TEST_DIR / "raw_data").iterdir() if p.is_dir()) == ["A", "B"]
+
+
+@pytest.mark.slow
+def test_every_rule_ran_and_left_a_benchmark_record(finished_run):
+    missing, records = [], {}
+    for rule in sorted(rules_of_workflow()):
+        files = sorted((finished_run / "logs" / "benchmark").glob(f"{rule}.tsv")) + sorted(
+            (finished_run / "logs" / "benchmark" / rule).glob("*.tsv"))
+        if not files:
+            missing.append(rule)
+            continue
+        with open(files[0]) as fh:
+            row = next(csv.DictReader(fh, delimiter="\t"))
+        records[rule] = row
+    assert not missing, f"rules without a benchmark record after the whole .test run: {missing}"
+    for rule, row in records.items():
+        assert float(row["s"]) > 0 and float(row["max_rss"]) > 0, (rule, row)
+
+
+@pytest.mark.slow
+def test_a_copied_finished_run_is_complete(finished_run, tmp_path):
+    """Relocatable: every path in the workflow's rules, params and inputs is relative to the run directory."""
+    copy = tmp_path / "elsewhere" / "project"
+    shutil.copytree(finished_run, copy, symlinks=True)  # copy2: modification times kept, as cp -a / rsync -a
+    proc = snakemake(copy, "-n")
+    out = proc.stdout + proc.stderr
+    assert "Nothing to be done" in out, f"the copied run would re-run jobs:\n{out[-4000:]}"
+
+
+@pytest.mark.slow
+def test_snakemake_report_builds(finished_run):
+    report = finished_run / "reports" / "snakemake-report.zip"
+    snakemake(finished_run, "--report", str(report))
+    with zipfile.ZipFile(report) as z:
+        names = z.namelist()
+    assert any(n.endswith("report.html") for n in names), names[:20]
+    # the report() items are in it: a chapter-3 figure, a chapter-4 table, a stepping figure
+    for stem in ("fig_3_4.png", "table_4_1.tsv", "fig_2_2.png"):
+        assert any(n.endswith(stem) for n in names), f"{stem} missing from the Snakemake report"
+
+
+@pytest.mark.slow
+def test_every_png_of_the_run_has_its_svg(finished_run):
+    pngs = sorted((finished_run / "results").rglob("*.png")) + sorted((finished_run / "reports").rglob("*.png"))
+    assert len(pngs) > 40
+    missing = [str(p.relative_to(finished_run)) for p in pngs if not p.with_suffix(".svg").is_file()]
+    assert not missing, f"PNG figures without an SVG beside them: {missing}"
