@@ -23,10 +23,10 @@ include: "workflow/rules/simulation.smk"
 
 
 rule all:
+    default_target: True
     input:
         # static list first, so that a dry run shows every animal's validation job even before
         # the validation checkpoints have run (the pooled targets below depend on them)
         validation_targets(),
         static_targets(),
         all_targets,
-    default_target: True

@@ -82,7 +82,9 @@ def _fig_outputs(keys, chapter):
     and their SVG twins <key>_svg (insectmodel.plotting.save_figure writes both)."""
     return {
         **{
-            k: report(str(RESULTS / "figures" / f"{k}.png"), caption=f"../report/{k}.rst", category=f"Chapter {chapter}")
+            k: report(
+                str(RESULTS / "figures" / f"{k}.png"), caption=f"../report/{k}.rst", category=f"Chapter {chapter}"
+            )
             for k in keys
         },
         **{f"{k}_svg": str(RESULTS / "figures" / f"{k}.svg") for k in keys},

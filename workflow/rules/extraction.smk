@@ -14,19 +14,19 @@ rule extract_animal:
         summary=RESULTS / "extraction" / "{animal}" / "summary.json",
         plots=[str(RESULTS / "extraction" / "{animal}" / f"{p}.png") for p in EXTRACTION_PLOTS],
         vector=[str(RESULTS / "extraction" / "{animal}" / f"{p}.svg") for p in EXTRACTION_PLOTS],
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/extraction/{animal}.log",
     benchmark:
         "logs/benchmark/extract_animal/{animal}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         folder=lambda wc: str(RAW / wc.animal),
         outdir=lambda wc: str(RESULTS / "extraction" / wc.animal),
-    conda:
-        ENV
     script:
         "../scripts/extract_animal.py"
 

@@ -11,18 +11,18 @@ rule fit_animal:
         parameters=RESULTS / "fits" / "{animal}" / "parameters.tsv",
         quality=RESULTS / "fits" / "{animal}" / "quality.tsv",
         intermediate=RESULTS / "fits" / "{animal}" / "intermediate.tsv",
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/fits/{animal}.log",
     benchmark:
         "logs/benchmark/fit_animal/{animal}.tsv"
-    params:
-        outdir=lambda wc: str(RESULTS / "fits" / wc.animal),
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
+    params:
+        outdir=lambda wc: str(RESULTS / "fits" / wc.animal),
     script:
         "../scripts/fit_animal.py"
 

@@ -14,24 +14,30 @@ rule population_tables:
         extraction=per_valid_animal(str(RESULTS / "extraction" / "{animal}" / "summary.json")),
     output:
         table_4_1=report(RESULTS / "tables" / "table_4_1.tsv", caption="../report/table_4_1.rst", category="Chapter 4"),
-        r2=report(RESULTS / "tables" / "r2_summary_chapter_3.tsv", caption="../report/r2_summary_chapter_3.rst",
-                  category="Chapter 3"),
-        spearman=report(RESULTS / "tables" / "spearman_chapter_4.tsv", caption="../report/spearman_chapter_4.rst",
-                        category="Chapter 4"),
+        r2=report(
+            RESULTS / "tables" / "r2_summary_chapter_3.tsv",
+            caption="../report/r2_summary_chapter_3.rst",
+            category="Chapter 3",
+        ),
+        spearman=report(
+            RESULTS / "tables" / "spearman_chapter_4.tsv",
+            caption="../report/spearman_chapter_4.rst",
+            category="Chapter 4",
+        ),
         weak=RESULTS / "tables" / "weak_correlations_4_4_1.tsv",
         animals=RESULTS / "tables" / "population_animals.tsv",
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/population/tables.log",
     benchmark:
         "logs/benchmark/population_tables.tsv"
-    params:
-        all_animals=ANIMALS,
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
+    params:
+        all_animals=ANIMALS,
     script:
         "../scripts/population_tables.py"
 
@@ -43,18 +49,18 @@ rule chapter_3_figures:
         intermediate=RESULTS / "fits" / EXAMPLE_ANIMAL / "intermediate.tsv",
     output:
         **_fig_outputs(FIGS_3, 3),
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/population/chapter_3_figures.log",
     benchmark:
         "logs/benchmark/chapter_3_figures.tsv"
-    params:
-        animal=EXAMPLE_ANIMAL,
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
+    params:
+        animal=EXAMPLE_ANIMAL,
     script:
         "../scripts/chapter_3_figures.py"
 
@@ -65,18 +71,18 @@ rule chapter_4_figures:
         points=per_valid_animal(str(RESULTS / "extraction" / "{animal}" / "points.tsv")),
     output:
         **_fig_outputs(FIGS_4, 4),
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/population/chapter_4_figures.log",
     benchmark:
         "logs/benchmark/chapter_4_figures.tsv"
-    params:
-        example=EXAMPLE_ANIMAL,
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
+    params:
+        example=EXAMPLE_ANIMAL,
     script:
         "../scripts/chapter_4_figures.py"
 
@@ -100,18 +106,18 @@ rule ideal_fit_animal:
         points=RESULTS / "ideal" / "{animal}" / "points.tsv",
         parameters=RESULTS / "ideal" / "{animal}" / "parameters.tsv",
         quality=RESULTS / "ideal" / "{animal}" / "quality.tsv",
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/population/ideal_fit_{animal}.log",
     benchmark:
         "logs/benchmark/ideal_fit_animal/{animal}.tsv"
-    params:
-        outdir=lambda wc: str(RESULTS / "ideal" / wc.animal),
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
+    params:
+        outdir=lambda wc: str(RESULTS / "ideal" / wc.animal),
     script:
         "../scripts/ideal_fit_animal.py"
 
@@ -123,19 +129,20 @@ rule recovery_table:
         truth=per_synthetic_animal(str(GROUND_TRUTH / "{animal}.yaml")),
     output:
         table=report(RESULTS / "tables" / "recovery.tsv", caption="../report/recovery.rst", category="Chapter 4"),
-        summary=report(RESULTS / "tables" / "recovery_summary.tsv", caption="../report/recovery.rst",
-                       category="Chapter 4"),
+        summary=report(
+            RESULTS / "tables" / "recovery_summary.tsv", caption="../report/recovery.rst", category="Chapter 4"
+        ),
         spearman=RESULTS / "tables" / "spearman_recovery.tsv",
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/population/recovery.log",
     benchmark:
         "logs/benchmark/recovery_table.tsv"
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     script:
         "../scripts/recovery_table.py"
 

@@ -19,16 +19,16 @@ rule report_schematics:
             for key in REPORT_SCHEMATICS
         },
         **{f"{key}_svg": str(RESULTS / "figures" / f"{key}.svg") for key in REPORT_SCHEMATICS},
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/report/schematics.log",
     benchmark:
         "logs/benchmark/report_schematics.tsv"
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     script:
         "../scripts/report_schematics.py"
 
@@ -38,18 +38,18 @@ rule report_animal_traces:
         animal_raw_files,
     output:
         directory(RESULTS / "report" / "{animal}" / "raw_traces"),
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/report/{animal}_traces.log",
     benchmark:
         "logs/benchmark/report_animal_traces/{animal}.tsv"
-    params:
-        folder=lambda wc: str(RAW / wc.animal),
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
+    params:
+        folder=lambda wc: str(RAW / wc.animal),
     script:
         "../scripts/report_animal_traces.py"
 
@@ -61,19 +61,19 @@ rule report_animal_page:
     output:
         page=REPORTS / "animals" / "{animal}.html",
         assets=directory(REPORTS / "animals" / "{animal}_files"),
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/report/{animal}_page.log",
     benchmark:
         "logs/benchmark/report_animal_page/{animal}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         raw=lambda wc: str(RAW),
         results=lambda wc: str(RESULTS),
-    conda:
-        ENV
     script:
         "../scripts/report_animal_page.py"
 
@@ -86,22 +86,22 @@ rule report_index:
     output:
         index=REPORTS / "index.html",
         assets=directory(REPORTS / "assets"),
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/report/index.log",
     benchmark:
         "logs/benchmark/report_index.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         raw=lambda wc: str(RAW),
         results=lambda wc: str(RESULTS),
         animals=ANIMALS,
         produced=report_produced_keys,
         settings=config.get("report", {}),
-    conda:
-        ENV
     script:
         "../scripts/report_index.py"
 

@@ -23,19 +23,19 @@ rule simulation_activation:
     output:
         trials=SIM / "{animal}" / "activation_trials.tsv",
         paradigms=SIM / "{animal}" / "activation_paradigms.tsv",
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/simulation/{animal}_activation.log",
     benchmark:
         "logs/benchmark/simulation_activation/{animal}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         folder=lambda wc: str(RAW / wc.animal),
         animals=simulation_animals,
-    conda:
-        ENV
     script:
         "../scripts/simulation_activation.py"
 
@@ -48,20 +48,24 @@ rule simulation_models:
         points=RESULTS / "extraction" / "{animal}" / "points.tsv",
     output:
         **{k: str(SIM / "{animal}" / v) for k, v in SIM_ANIMAL_FILES.items()},
-        **{f"{k}_svg": str(SIM / "{animal}" / v[:-4]) + ".svg" for k, v in SIM_ANIMAL_FILES.items() if v.endswith(".png")},
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
+        **{
+            f"{k}_svg": str(SIM / "{animal}" / v[:-4]) + ".svg"
+            for k, v in SIM_ANIMAL_FILES.items()
+            if v.endswith(".png")
+        },
     log:
         "logs/simulation/{animal}_models.log",
     benchmark:
         "logs/benchmark/simulation_models/{animal}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         folder=lambda wc: str(RAW / wc.animal),
         animals=simulation_animals,
-    conda:
-        ENV
     script:
         "../scripts/simulation_models.py"
 
@@ -86,24 +90,32 @@ rule simulation_summary:
         traces=per_simulation_animal(str(SIM / "{animal}" / "traces.tsv")),
         se_figs=per_simulation_animal(str(SIM / "{animal}" / "fig_5_8.png")),
     output:
-        **{k: report(str(v), caption=f"../report/simulation_{k}.rst", category="Chapter 5")
-           if k in ("table_5_1", "configurations", "leave_one_out") else str(v) for k, v in SIM_SUMMARY.items()},
-        **{k: report(str(v), caption=f"../report/simulation_{k}.rst", category="Chapter 5")
-           for k, v in SIM_SUMMARY_FIGS.items()},
+        **{
+            k: (
+                report(str(v), caption=f"../report/simulation_{k}.rst", category="Chapter 5")
+                if k in ("table_5_1", "configurations", "leave_one_out")
+                else str(v)
+            )
+            for k, v in SIM_SUMMARY.items()
+        },
+        **{
+            k: report(str(v), caption=f"../report/simulation_{k}.rst", category="Chapter 5")
+            for k, v in SIM_SUMMARY_FIGS.items()
+        },
         **{f"{k}_svg": str(v.with_suffix(".svg")) for k, v in SIM_SUMMARY_FIGS.items()},
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/simulation/summary.log",
     benchmark:
         "logs/benchmark/simulation_summary.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         animals=simulation_animals,
         sim_dir=str(SIM),
-    conda:
-        ENV
     script:
         "../scripts/simulation_summary.py"
 

@@ -4,8 +4,18 @@
 
 STEP = config["stepping"]
 STEP_CONDITIONS = list(STEP["conditions"])
-STEP_FIG = {"middle_sideways": "fig_2_2", "middle_forward": "fig_2_3", "front_forward": "fig_2_4", "hind_forward": "fig_2_5"}
-STEP_TABLE = {"middle_sideways": "table_2_6", "middle_forward": "table_2_8", "front_forward": "table_2_10", "hind_forward": "table_2_12"}
+STEP_FIG = {
+    "middle_sideways": "fig_2_2",
+    "middle_forward": "fig_2_3",
+    "front_forward": "fig_2_4",
+    "hind_forward": "fig_2_5",
+}
+STEP_TABLE = {
+    "middle_sideways": "table_2_6",
+    "middle_forward": "table_2_8",
+    "front_forward": "table_2_10",
+    "hind_forward": "table_2_12",
+}
 STEP_DIR = RESULTS / "stepping"
 # stepping.model overrides keys of src/insectmodel/data/stepping_model.yaml, which the config schema cannot
 # list: checked here, so that a misspelt key is an error naming it before any job starts
@@ -23,19 +33,19 @@ rule stepping_run:
         run=STEP_DIR / "{condition}" / "run.tsv",
         transitions=STEP_DIR / "{condition}" / "transitions.tsv",
         info=STEP_DIR / "{condition}" / "run_info.json",
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/stepping/{condition}_run.log",
     benchmark:
         "logs/benchmark/stepping_run/{condition}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         section=STEP,
         dt_divisor=1,
-    conda:
-        ENV
     script:
         "../scripts/stepping_run.py"
 
@@ -44,19 +54,19 @@ rule stepping_run_half_dt:
     output:
         transitions=STEP_DIR / "{condition}" / "half_dt_transitions.tsv",
         info=STEP_DIR / "{condition}" / "half_dt_run_info.json",
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/stepping/{condition}_run_half_dt.log",
     benchmark:
         "logs/benchmark/stepping_run_half_dt/{condition}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         section=STEP,
         dt_divisor=2,
-    conda:
-        ENV
     script:
         "../scripts/stepping_run.py"
 
@@ -65,19 +75,19 @@ rule stepping_run_quarter_dt:
     output:
         transitions=STEP_DIR / "{condition}" / "quarter_dt_transitions.tsv",
         info=STEP_DIR / "{condition}" / "quarter_dt_run_info.json",
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/stepping/{condition}_run_quarter_dt.log",
     benchmark:
         "logs/benchmark/stepping_run_quarter_dt/{condition}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         section=STEP,
         dt_divisor=4,
-    conda:
-        ENV
     script:
         "../scripts/stepping_run.py"
 
@@ -97,21 +107,21 @@ rule stepping_figure:
             subcategory="Stepping kinematics",
         ),
         svg=RESULTS / "figures" / "{fig}.svg",
-    wildcard_constraints:
-        fig="fig_2_[2-5]",
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/stepping/{fig}.log",
     benchmark:
         "logs/benchmark/stepping_figure/{fig}.tsv"
+    wildcard_constraints:
+        fig="fig_2_[2-5]",
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         section=STEP,
         condition=lambda wc: STEP_COND_OF_FIG[wc.fig],
-    conda:
-        ENV
     script:
         "../scripts/stepping_figure.py"
 
@@ -120,42 +130,50 @@ rule stepping_state_table:
     input:
         lambda wc: str(STEP_DIR / STEP_COND_OF_TABLE[wc.table] / "transitions.tsv"),
     output:
-        report(RESULTS / "tables" / "{table}.tsv", caption="../report/stepping_state_table.rst", category="Chapter 2",
-               subcategory="State sequences"),
-    wildcard_constraints:
-        table="table_2_(6|8|10|12)",
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
+        report(
+            RESULTS / "tables" / "{table}.tsv",
+            caption="../report/stepping_state_table.rst",
+            category="Chapter 2",
+            subcategory="State sequences",
+        ),
     log:
         "logs/stepping/{table}.log",
     benchmark:
         "logs/benchmark/stepping_state_table/{table}.tsv"
-    params:
-        condition=lambda wc: STEP_COND_OF_TABLE[wc.table],
+    wildcard_constraints:
+        table="table_2_(6|8|10|12)",
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
+    params:
+        condition=lambda wc: STEP_COND_OF_TABLE[wc.table],
     script:
         "../scripts/stepping_state_table.py"
 
 
 rule stepping_table_2_1:
     output:
-        report(RESULTS / "tables" / "table_2_1.tsv", caption="../report/table_2_1.rst", category="Chapter 2",
-               subcategory="Body model"),
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
+        report(
+            RESULTS / "tables" / "table_2_1.tsv",
+            caption="../report/table_2_1.rst",
+            category="Chapter 2",
+            subcategory="Body model",
+        ),
     log:
         "logs/stepping/table_2_1.log",
     benchmark:
         "logs/benchmark/stepping_table_2_1.tsv"
-    params:
-        section=STEP,
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
+    params:
+        section=STEP,
     script:
         "../scripts/stepping_table_2_1.py"
 
@@ -171,65 +189,81 @@ rule stepping_summary:
             else []
         ),
     output:
-        report(RESULTS / "tables" / "stepping_summary.tsv", caption="../report/stepping_summary.rst",
-               category="Chapter 2", subcategory="Stepping summary"),
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
+        report(
+            RESULTS / "tables" / "stepping_summary.tsv",
+            caption="../report/stepping_summary.rst",
+            category="Chapter 2",
+            subcategory="Stepping summary",
+        ),
     log:
         "logs/stepping/summary.log",
     benchmark:
         "logs/benchmark/stepping_summary.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         section=STEP,
         conditions=STEP_CONDITIONS,
-    conda:
-        ENV
     script:
         "../scripts/stepping_summary.py"
 
 
 rule stepping_robustness:
     output:
-        table=report(RESULTS / "tables" / "stepping_robustness.tsv", caption="../report/stepping_robustness.rst",
-                     category="Chapter 2", subcategory="Robustness"),
+        table=report(
+            RESULTS / "tables" / "stepping_robustness.tsv",
+            caption="../report/stepping_robustness.rst",
+            category="Chapter 2",
+            subcategory="Robustness",
+        ),
         tolerance=RESULTS / "tables" / "stepping_robustness_tolerance.tsv",
-        figure=report(RESULTS / "figures" / "stepping_robustness.png", caption="../report/stepping_robustness.rst",
-                      category="Chapter 2", subcategory="Robustness"),
+        figure=report(
+            RESULTS / "figures" / "stepping_robustness.png",
+            caption="../report/stepping_robustness.rst",
+            category="Chapter 2",
+            subcategory="Robustness",
+        ),
         figure_svg=RESULTS / "figures" / "stepping_robustness.svg",
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=3,
     log:
         "logs/stepping/robustness.log",
     benchmark:
         "logs/benchmark/stepping_robustness.tsv"
-    params:
-        section=STEP,
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=3,
+    params:
+        section=STEP,
     script:
         "../scripts/stepping_robustness.py"
 
 
 rule stepping_video:
     output:
-        report(STEP_DIR / "{condition}" / "video.mp4", caption="../report/stepping_video.rst", category="Chapter 2",
-               subcategory="Videos"),
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
+        report(
+            STEP_DIR / "{condition}" / "video.mp4",
+            caption="../report/stepping_video.rst",
+            category="Chapter 2",
+            subcategory="Videos",
+        ),
     log:
         "logs/stepping/{condition}_video.log",
     benchmark:
         "logs/benchmark/stepping_video/{condition}.tsv"
-    params:
-        section=STEP,
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
+    params:
+        section=STEP,
     script:
         "../scripts/stepping_video.py"
 

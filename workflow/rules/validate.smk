@@ -7,18 +7,18 @@ checkpoint validate_animal:
     output:
         table=RESULTS / "validation" / "{animal}.tsv",
         status=RESULTS / "validation" / "{animal}.status.json",
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/validate/{animal}.log",
     benchmark:
         "logs/benchmark/validate_animal/{animal}.tsv"
-    params:
-        folder=lambda wc: str(RAW / wc.animal),
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
+    params:
+        folder=lambda wc: str(RAW / wc.animal),
     script:
         "../scripts/validate_animal.py"
 
@@ -28,15 +28,15 @@ rule validation_summary:
         expand(RESULTS / "validation" / "{animal}.status.json", animal=ANIMALS),
     output:
         RESULTS / "validation" / "summary.tsv",
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/validate/summary.log",
     benchmark:
         "logs/benchmark/validation_summary.tsv"
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     script:
         "../scripts/validation_summary.py"

@@ -31,26 +31,29 @@ rule virtual_lab_review:
         fig_3_10=report(RESULTS / "figures" / "fig_3_10.png", caption="../report/fig_3_10.rst", category="Chapter 3"),
         fig_3_13=report(RESULTS / "figures" / "fig_3_13.png", caption="../report/fig_3_13.rst", category="Chapter 3"),
         review=[
-            report(RESULTS / "virtual_lab" / "review" / f"{p}.png", caption="../report/virtual_lab_review.rst",
-                   category="Virtual lab")
+            report(
+                RESULTS / "virtual_lab" / "review" / f"{p}.png",
+                caption="../report/virtual_lab_review.rst",
+                category="Virtual lab",
+            )
             for p in VL_PROTOCOLS
         ],
         vector=[str(RESULTS / "figures" / f"{k}.svg") for k in VL_FIGS]
         + [str(RESULTS / "virtual_lab" / "review" / f"{p}.svg") for p in VL_PROTOCOLS],
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=2,
     log:
         "logs/virtual_lab/review.log",
     benchmark:
         "logs/benchmark/virtual_lab_review.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         folder=lambda wc, input: str(Path(input.metadata).parent),
         figures=lambda wc, output: str(Path(output.fig_3_1).parent),
         review=lambda wc, output: str(Path(output.review[0]).parent),
-    conda:
-        ENV
     script:
         "../scripts/virtual_lab_review.py"
 
@@ -61,20 +64,20 @@ rule virtual_lab_ideal_animal:
         settings=VL["settings"],
     output:
         directory(RESULTS / "virtual_lab" / "ideal" / "{animal}"),
-    threads: 1
-    resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=4,
     log:
         "logs/virtual_lab/ideal_{animal}.log",
     benchmark:
         "logs/benchmark/virtual_lab_ideal_animal/{animal}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=4,
     params:
         seed=lambda wc: VL["seeds"][wc.animal],
         # the generator's code: a changed virtual muscle re-makes the ideal recordings (params trigger)
         code_sha256=VL_CODE_SHA256,
-    conda:
-        ENV
     script:
         "../scripts/virtual_lab_ideal.py"
 
