@@ -18,11 +18,15 @@ rule extract_animal:
         "logs/extraction/{animal}.log",
     benchmark:
         "logs/benchmark/extract_animal/{animal}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         folder=lambda wc: str(RAW / wc.animal),
         outdir=lambda wc: str(RESULTS / "extraction" / wc.animal),
-    conda:
-        ENV
     script:
         "../scripts/extract_animal.py"
 

@@ -15,10 +15,14 @@ rule fit_animal:
         "logs/fits/{animal}.log",
     benchmark:
         "logs/benchmark/fit_animal/{animal}.tsv"
-    params:
-        outdir=lambda wc: str(RESULTS / "fits" / wc.animal),
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
+    params:
+        outdir=lambda wc: str(RESULTS / "fits" / wc.animal),
     script:
         "../scripts/fit_animal.py"
 

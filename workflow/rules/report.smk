@@ -25,6 +25,10 @@ rule report_schematics:
         "logs/benchmark/report_schematics.tsv"
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     script:
         "../scripts/report_schematics.py"
 
@@ -38,10 +42,14 @@ rule report_animal_traces:
         "logs/report/{animal}_traces.log",
     benchmark:
         "logs/benchmark/report_animal_traces/{animal}.tsv"
-    params:
-        folder=lambda wc: str(RAW / wc.animal),
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
+    params:
+        folder=lambda wc: str(RAW / wc.animal),
     script:
         "../scripts/report_animal_traces.py"
 
@@ -57,11 +65,15 @@ rule report_animal_page:
         "logs/report/{animal}_page.log",
     benchmark:
         "logs/benchmark/report_animal_page/{animal}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         raw=lambda wc: str(RAW),
         results=lambda wc: str(RESULTS),
-    conda:
-        ENV
     script:
         "../scripts/report_animal_page.py"
 
@@ -78,14 +90,18 @@ rule report_index:
         "logs/report/index.log",
     benchmark:
         "logs/benchmark/report_index.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         raw=lambda wc: str(RAW),
         results=lambda wc: str(RESULTS),
         animals=ANIMALS,
         produced=report_produced_keys,
         settings=config.get("report", {}),
-    conda:
-        ENV
     script:
         "../scripts/report_index.py"
 

@@ -11,10 +11,14 @@ checkpoint validate_animal:
         "logs/validate/{animal}.log",
     benchmark:
         "logs/benchmark/validate_animal/{animal}.tsv"
-    params:
-        folder=lambda wc: str(RAW / wc.animal),
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
+    params:
+        folder=lambda wc: str(RAW / wc.animal),
     script:
         "../scripts/validate_animal.py"
 
@@ -33,5 +37,9 @@ rule validation_summary:
         rejected=REJECTED_FOLDERS,
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     script:
         "../scripts/validation_summary.py"

@@ -14,15 +14,16 @@ VL_FIGS = ("fig_3_1", "fig_3_2", "fig_3_8", "fig_3_10", "fig_3_13")
 # outside the run directory differ once a finished run is moved or run with --directory elsewhere, and
 # made a copied run re-make every ideal animal; the digest is the same wherever the run lies.
 # The virtual muscle also evaluates the chapter-3 curve formulas (muscle/) and their compiled versions (jit.py).
-_VL_PKG = Path(find_spec("insectmodel").submodule_search_locations[0])
-VL_CODE_SHA256 = hashlib.sha256(
-    b"".join(
-        str(p.relative_to(_VL_PKG)).encode() + b"\0" + p.read_bytes()
-        for p in sorted(_VL_PKG.glob("virtual_lab/*.py"))
-        + sorted(_VL_PKG.glob("muscle/*.py"))
-        + [_VL_PKG / "jit.py"]
-    )
-).hexdigest()
+_vl_pkg = Path(find_spec("insectmodel").submodule_search_locations[0])
+_vl_code = hashlib.sha256()
+for _module in (
+    sorted(_vl_pkg.glob("virtual_lab/*.py"))
+    + sorted(_vl_pkg.glob("muscle/*.py"))
+    + [_vl_pkg / "jit.py"]
+):
+    _vl_code.update(str(_module.relative_to(_vl_pkg)).encode())
+    _vl_code.update(_module.read_bytes())
+VL_CODE_SHA256 = _vl_code.hexdigest()
 
 
 rule virtual_lab_review:
@@ -36,8 +37,11 @@ rule virtual_lab_review:
         fig_3_10=report(RESULTS / "figures" / "fig_3_10.png", caption="../report/fig_3_10.rst", category="Chapter 3"),
         fig_3_13=report(RESULTS / "figures" / "fig_3_13.png", caption="../report/fig_3_13.rst", category="Chapter 3"),
         review=[
-            report(RESULTS / "virtual_lab" / "review" / f"{p}.png", caption="../report/virtual_lab_review.rst",
-                   category="Virtual lab")
+            report(
+                RESULTS / "virtual_lab" / "review" / f"{p}.png",
+                caption="../report/virtual_lab_review.rst",
+                category="Virtual lab",
+            )
             for p in VL_PROTOCOLS
         ],
         vector=[str(RESULTS / "figures" / f"{k}.svg") for k in VL_FIGS]
@@ -46,12 +50,16 @@ rule virtual_lab_review:
         "logs/virtual_lab/review.log",
     benchmark:
         "logs/benchmark/virtual_lab_review.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         folder=lambda wc, input: str(Path(input.metadata).parent),
         figures=lambda wc, output: str(Path(output.fig_3_1).parent),
         review=lambda wc, output: str(Path(output.review[0]).parent),
-    conda:
-        ENV
     script:
         "../scripts/virtual_lab_review.py"
 
@@ -66,12 +74,16 @@ rule virtual_lab_ideal_animal:
         "logs/virtual_lab/ideal_{animal}.log",
     benchmark:
         "logs/benchmark/virtual_lab_ideal_animal/{animal}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=4,
     params:
         seed=lambda wc: VL["seeds"][wc.animal],
         # the generator's code: a changed virtual muscle re-makes the ideal recordings (params trigger)
         code_sha256=VL_CODE_SHA256,
-    conda:
-        ENV
     script:
         "../scripts/virtual_lab_ideal.py"
 
