@@ -3,6 +3,7 @@
 # Per valid animal: its configurations x conditions (individual model also at dt/2 and under noise);
 # once: the all-averaged configuration and the linear-muscle references; pooled tables, figures, video.
 
+
 include: "hill_stepping_helpers.smk"
 
 
@@ -15,10 +16,10 @@ rule hill_stepping_animal:
         robustness=HILL_DIR / "{animal}" / "robustness.tsv",
     log:
         "logs/hill_stepping/{animal}.log",
-    params:
-        **HILL_MODEL_PARAMS,
     conda:
         ENV
+    params:
+        **HILL_MODEL_PARAMS,
     script:
         "../scripts/hill_stepping_animal.py"
 
@@ -31,13 +32,13 @@ rule hill_stepping_population:
         runs=HILL_DIR / "population" / "runs.tsv",
     log:
         "logs/hill_stepping/population.log",
+    conda:
+        ENV
     params:
         animal="population",
         param_animals=lambda wc: hill_param_animals(),
         sim_animals=simulation_animals,
         folder="",
-    conda:
-        ENV
     script:
         "../scripts/hill_stepping_animal.py"
 
@@ -77,16 +78,20 @@ rule hill_stepping_summary:
         linear_runs=HILL_DIR / "linear" / "runs.tsv",
         linear_trajectory=HILL_DIR / "linear" / "trajectory.tsv",
         linear_robustness=HILL_DIR / "linear" / "robustness.tsv",
-        patterns=lambda wc: [str(p) for a in simulation_animals() for p in sorted((RAW / a / "patterns").glob("physiological_*.csv"))],
+        patterns=lambda wc: [
+            str(p) for a in simulation_animals() for p in sorted((RAW / a / "patterns").glob("physiological_*.csv"))
+        ],
     output:
         **{k: str(v) for k, v in HILL_OUT.items()},
     log:
         "logs/hill_stepping/summary.log",
-    params:
-        animals=valid_animals,
-        pattern_animals=lambda wc: [a for a in simulation_animals() for p in sorted((RAW / a / "patterns").glob("physiological_*.csv"))],
     conda:
         ENV
+    params:
+        animals=valid_animals,
+        pattern_animals=lambda wc: [
+            a for a in simulation_animals() for p in sorted((RAW / a / "patterns").glob("physiological_*.csv"))
+        ],
     script:
         "../scripts/hill_stepping_summary.py"
 
@@ -98,10 +103,10 @@ rule hill_stepping_video:
         video=RESULTS / "figures" / "hill_stepping_video.mp4",
     log:
         "logs/hill_stepping/video.log",
-    params:
-        **HILL_MODEL_PARAMS,
     conda:
         ENV
+    params:
+        **HILL_MODEL_PARAMS,
     script:
         "../scripts/hill_stepping_video.py"
 

@@ -11,10 +11,10 @@ rule kinetics_animal:
         table=RESULTS / "kinetics" / "{animal}" / "kinetics.tsv",
     log:
         "logs/kinetics/{animal}.log",
-    params:
-        folder=lambda wc: str(RAW / wc.animal),
     conda:
         ENV
+    params:
+        folder=lambda wc: str(RAW / wc.animal),
     script:
         "../scripts/kinetics_animal.py"
 

@@ -248,16 +248,24 @@ rule stepping_working_point:
     output:
         oat=RESULTS / "tables" / "stepping_working_point.tsv",
         map=RESULTS / "tables" / "stepping_working_point_map.tsv",
-        summary=report(RESULTS / "tables" / "stepping_working_point_summary.tsv",
-                       caption="../report/stepping_working_point.rst", category="Chapter 2", subcategory="Working point"),
-        figure=report(RESULTS / "figures" / "stepping_working_point.png", caption="../report/stepping_working_point.rst",
-                      category="Chapter 2", subcategory="Working point"),
+        summary=report(
+            RESULTS / "tables" / "stepping_working_point_summary.tsv",
+            caption="../report/stepping_working_point.rst",
+            category="Chapter 2",
+            subcategory="Working point",
+        ),
+        figure=report(
+            RESULTS / "figures" / "stepping_working_point.png",
+            caption="../report/stepping_working_point.rst",
+            category="Chapter 2",
+            subcategory="Working point",
+        ),
     log:
         "logs/stepping/working_point.log",
-    params:
-        section=STEP,
     conda:
         ENV
+    params:
+        section=STEP,
     script:
         "../scripts/stepping_working_point.py"
 

@@ -32,14 +32,14 @@ rule validation_summary:
         "logs/validate/summary.log",
     benchmark:
         "logs/benchmark/validation_summary.tsv"
-    params:
-        # folders that cannot be animals (names outside the allowed pattern, symlinks): listed, never run
-        rejected=REJECTED_FOLDERS,
     conda:
         ENV
     threads: 1
     resources:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
+    params:
+        # folders that cannot be animals (names outside the allowed pattern, symlinks): listed, never run
+        rejected=REJECTED_FOLDERS,
     script:
         "../scripts/validation_summary.py"

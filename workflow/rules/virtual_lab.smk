@@ -16,11 +16,7 @@ VL_FIGS = ("fig_3_1", "fig_3_2", "fig_3_8", "fig_3_10", "fig_3_13")
 # The virtual muscle also evaluates the chapter-3 curve formulas (muscle/) and their compiled versions (jit.py).
 _vl_pkg = Path(find_spec("insectmodel").submodule_search_locations[0])
 _vl_code = hashlib.sha256()
-for _module in (
-    sorted(_vl_pkg.glob("virtual_lab/*.py"))
-    + sorted(_vl_pkg.glob("muscle/*.py"))
-    + [_vl_pkg / "jit.py"]
-):
+for _module in sorted(_vl_pkg.glob("virtual_lab/*.py")) + sorted(_vl_pkg.glob("muscle/*.py")) + [_vl_pkg / "jit.py"]:
     _vl_code.update(str(_module.relative_to(_vl_pkg)).encode())
     _vl_code.update(_module.read_bytes())
 VL_CODE_SHA256 = _vl_code.hexdigest()
