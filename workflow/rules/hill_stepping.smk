@@ -16,8 +16,14 @@ rule hill_stepping_animal:
         robustness=HILL_DIR / "{animal}" / "robustness.tsv",
     log:
         "logs/hill_stepping/{animal}.log",
+    benchmark:
+        "logs/benchmark/hill_stepping_animal/{animal}.tsv"
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: job logs (resources: line), docs/development.md
+        runtime=3,
     params:
         **HILL_MODEL_PARAMS,
     script:
@@ -32,8 +38,14 @@ rule hill_stepping_population:
         runs=HILL_DIR / "population" / "runs.tsv",
     log:
         "logs/hill_stepping/population.log",
+    benchmark:
+        "logs/benchmark/hill_stepping_population.tsv"
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: job logs (resources: line), docs/development.md
+        runtime=2,
     params:
         animal="population",
         param_animals=lambda wc: hill_param_animals(),
@@ -50,8 +62,14 @@ rule hill_stepping_linear:
         robustness=HILL_DIR / "linear" / "robustness.tsv",
     log:
         "logs/hill_stepping/linear.log",
+    benchmark:
+        "logs/benchmark/hill_stepping_linear.tsv"
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: job logs (resources: line), docs/development.md
+        runtime=2,
     script:
         "../scripts/hill_stepping_linear.py"
 
@@ -85,8 +103,14 @@ rule hill_stepping_summary:
         **{k: str(v) for k, v in HILL_OUT.items()},
     log:
         "logs/hill_stepping/summary.log",
+    benchmark:
+        "logs/benchmark/hill_stepping_summary.tsv"
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: job logs (resources: line), docs/development.md
+        runtime=2,
     params:
         animals=valid_animals,
         pattern_animals=lambda wc: [
@@ -103,8 +127,14 @@ rule hill_stepping_video:
         video=RESULTS / "figures" / "hill_stepping_video.mp4",
     log:
         "logs/hill_stepping/video.log",
+    benchmark:
+        "logs/benchmark/hill_stepping_video.tsv"
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: job logs (resources: line), docs/development.md
+        runtime=2,
     params:
         **HILL_MODEL_PARAMS,
     script:

@@ -11,8 +11,14 @@ rule kinetics_animal:
         table=RESULTS / "kinetics" / "{animal}" / "kinetics.tsv",
     log:
         "logs/kinetics/{animal}.log",
+    benchmark:
+        "logs/benchmark/kinetics_animal/{animal}.tsv"
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: job logs (resources: line), docs/development.md
+        runtime=2,
     params:
         folder=lambda wc: str(RAW / wc.animal),
     script:

@@ -262,8 +262,14 @@ rule stepping_working_point:
         ),
     log:
         "logs/stepping/working_point.log",
+    benchmark:
+        "logs/benchmark/stepping_working_point.tsv"
     conda:
         ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: job logs (resources: line), docs/development.md
+        runtime=11,
     params:
         section=STEP,
     script:
