@@ -277,6 +277,41 @@ properties:
       activation_paradigm: {type: string, enum: [IT_phys, IM_all]}
       rate_cap_hz: {type: [number, "null"], exclusiveMinimum: 0}
       max_level: {type: number, exclusiveMinimum: 0}
+      half_dt_configurations:
+        type: array
+        items: {type: string, enum: [muscle_specific, fmax_averaged, fmax_specific, all_averaged]}
+      trajectory_configuration: {type: string, enum: [muscle_specific, fmax_averaged, fmax_specific, all_averaged]}
+      geometry:
+        type: object
+        properties:
+          moment_arm_mm: {type: number, exclusiveMinimum: 0}
+          reference_angle_deg: {type: number}
+        required: [moment_arm_mm, reference_angle_deg]
+        additionalProperties: false
+      report_levels: {type: array, items: {type: number, minimum: 0}, minItems: 1}
+      robustness:
+        type: object
+        properties:
+          conditions: {type: array, items: {type: string, enum: [middle_sideways, middle_forward]}, minItems: 1}
+          duration_s: {type: number, exclusiveMinimum: 0}
+          seeds: {type: array, items: {type: integer}, minItems: 1}
+          levels:
+            type: object
+            properties:
+              angle: {type: array, items: {type: number, minimum: 0}, minItems: 1}
+              activation: {type: array, items: {type: number, minimum: 0}, minItems: 1}
+            required: [angle, activation]
+            additionalProperties: false
+        required: [conditions, duration_s, seeds, levels]
+        additionalProperties: false
+      figure_animal: {type: string}
+      figure_window_s: {type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2}
+      video:
+        type: object
+        properties:
+          duration_s: {type: number, exclusiveMinimum: 0}
+        additionalProperties: false
     required: [conditions, configurations, duration_s, configuration_duration_s, half_dt_configurations,
                trajectory_configuration, activation_paradigm, geometry, max_level, report_levels, robustness]
+    additionalProperties: false
 required: [raw_data_dir, results_dir, reports_dir, validation]
