@@ -111,6 +111,7 @@ fits:
   bootstrap_seed: 20100401
   ci_level: 0.95
   c_neg_min: -20.0                   # lower bound of c_neg in the eq 3.33 fit (thesis range -1.26..-1.68)
+  lengthening_reference: release_f1  # eq 3.33 counter-force relative to F1 before each release, or gompertz (F_A); errata "Eq 3.33 revisited"
 
 population:
   # chapter 4 pooled results (issue 4)

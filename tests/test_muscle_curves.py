@@ -198,7 +198,16 @@ def test_force_velocity_branches_meet_and_hill_shape():
     v = np.linspace(-50, vm, 401)
     y = fv.relative(v, act)
     assert np.all(np.diff(y) < 0)  # force falls monotonically with shortening velocity
-    assert fv.relative(-1e6, act) == pytest.approx(-p.c_neg, rel=1e-4)  # saturation at -c_neg
+    # eq 3.33 as Hill's continuation (errata "Eq 3.33 revisited"): 1.8 x at a finite lengthening velocity,
+    # below the pole -c_neg v0; hyperbolic down to v_cap, linear (C1) beyond
+    cl = -p.c_neg
+    v18 = p.v0 * (cl * (1 + cl) / (1.8 + cl) - cl)
+    assert -cl * p.v0 < v18 < 0 and fv.relative(v18, act) == pytest.approx(1.8)
+    v_cap, f_cap, s_cap = fv.lengthening_cap(p.v0, p.c_neg)
+    assert fv.relative(v_cap, act) == pytest.approx(f_cap) and f_cap > 40
+    h = 1e-7
+    assert (fv.relative(v_cap + h, act) - fv.relative(v_cap - h, act)) / (2 * h) == pytest.approx(s_cap, rel=1e-4)
+    assert np.isfinite(fv.relative(-1e6, act))
     # classical Hill: at v = vmax/2 with c = 0.5: 0.5*1.5/(0.5+0.5) - 0.5 = 0.25
     assert fv.relative(vm / 2, act) == pytest.approx(0.25)
 
@@ -210,13 +219,15 @@ def test_force_velocity_inverse():
         v = np.concatenate([np.linspace(-20, 0, 11), np.linspace(0, fv.vmax(act), 11)])
         assert np.allclose(fv.velocity(fv.relative(v, act), act), v, atol=1e-9)
     assert fv.velocity(-p.c_neg + 0.01, 0.4) < 0
-    assert fv.velocity(-p.c_neg, 0.4) == -np.inf
+    assert np.isfinite(fv.velocity(np.array([1.8, 2.5, 1e3]), 0.4)).all()  # every load has a finite velocity
+    f = np.array([1.01, 1.8, 50.0, 1e4])
+    assert np.allclose(fv.relative(fv.velocity(f, 0.4), 0.4), f)
     assert fv.velocity(-0.5, 0.4) == np.inf
 
 
-def test_force_velocity_rejects_non_saturating_c_neg():
-    with pytest.raises(ValueError, match="c_neg must be < -1"):
-        ForceVelocity(6.0, 1.0, -0.8)
+def test_force_velocity_rejects_non_negative_c_neg():
+    with pytest.raises(ValueError, match="c_neg must be < 0"):
+        ForceVelocity(6.0, 1.0, 0.8)
 
 
 # ---------------------------------------------------------------- the set

@@ -187,6 +187,7 @@ properties:
       bootstrap_seed: {type: integer, minimum: 0}
       ci_level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       c_neg_min: {type: number, exclusiveMaximum: -1}
+      lengthening_reference: {type: string, enum: [release_f1, gompertz]}
     required: [k3_source, bootstrap_replicates, bootstrap_seed, ci_level]
   population:
     type: object

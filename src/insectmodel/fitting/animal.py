@@ -50,6 +50,10 @@ from insectmodel.muscle.parameters import TABLE_4_1_COLUMNS, UNITS, HillParamete
 
 PARAMETER_NAMES = (*TABLE_4_1_COLUMNS, "c_pos")
 K3_SOURCES = ("analytic", "linear")
+# the isometric force the eq 3.33 counter-forces are relative to: the force just before each release (F1,
+# the muscle as it is at the end of the session) or the force-activation model's F_A (docs/errata.md
+# "Eq 3.33 revisited")
+LENGTHENING_REFERENCES = ("release_f1", "gompertz")
 
 
 @dataclass
@@ -59,10 +63,14 @@ class FitSettings:
     bootstrap_seed: int = 0
     ci_level: float = 0.95
     c_neg_min: float = -20.0
+    lengthening_reference: str = "release_f1"
 
     def __post_init__(self):
         if self.k3_source not in K3_SOURCES:
             raise ValueError(f"fits.k3_source must be one of {', '.join(K3_SOURCES)}, got {self.k3_source!r}")
+        if self.lengthening_reference not in LENGTHENING_REFERENCES:
+            raise ValueError(f"fits.lengthening_reference must be one of {', '.join(LENGTHENING_REFERENCES)}, "
+                             f"got {self.lengthening_reference!r}")
 
     @classmethod
     def from_config(cls, cfg: dict) -> "FitSettings":
@@ -70,7 +78,8 @@ class FitSettings:
                    bootstrap_replicates=int(cfg.get("bootstrap_replicates", 200)),
                    bootstrap_seed=int(cfg.get("bootstrap_seed", 0)),
                    ci_level=float(cfg.get("ci_level", 0.95)),
-                   c_neg_min=float(cfg.get("c_neg_min", -20.0)))
+                   c_neg_min=float(cfg.get("c_neg_min", -20.0)),
+                   lengthening_reference=str(cfg.get("lengthening_reference", "release_f1")))
 
 
 @dataclass
@@ -117,7 +126,8 @@ def _level_name(act: float) -> str:
     return f"force_velocity_{act * FULL_ACTIVATION_FREQUENCY_HZ:g}Hz"
 
 
-def fit_chain(d: Design, k3_source: str = "analytic", use_cvxpy: bool = True, c_neg_min: float = -20.0) -> ChainFit:
+def fit_chain(d: Design, k3_source: str = "analytic", use_cvxpy: bool = True, c_neg_min: float = -20.0,
+              lengthening_reference: str = "release_f1") -> ChainFit:
     """Every fit of one animal in the thesis's order; failed fits leave their parameters NaN."""
     res: dict[str, FitResult] = {}
     P = {k: math.nan for k in PARAMETER_NAMES}
@@ -186,9 +196,10 @@ def fit_chain(d: Design, k3_source: str = "analytic", use_cvxpy: bool = True, c_
     lng = ok_qr & (d.qr_v < 0)
     if fa_ok:
         fa = ForceActivation(P["Fmax"], P["A"], P["B"])
+        ref = (d.qr_f1[lng] / Fmax if lengthening_reference == "release_f1"
+               else np.asarray(fa.relative(d.qr_act[lng]), float))
         res["force_velocity_lengthening"] = _run(
-            "force_velocity_lengthening", fit_lengthening, d.qr_v[lng], d.qr_f2[lng] / Fmax,
-            fa.relative(d.qr_act[lng]), c_neg_min)
+            "force_velocity_lengthening", fit_lengthening, d.qr_v[lng], d.qr_f2[lng] / Fmax, ref, c_neg_min)
     else:
         res["force_velocity_lengthening"] = FitResult("force_velocity_lengthening", "failed", need_fmax)
     if res["force_velocity_lengthening"].ok:
@@ -295,7 +306,8 @@ def bootstrap_chain(d: Design, chain: ChainFit, settings: FitSettings, animal: s
             qr_step=_with(se_hat, se_idx, se_hat[se_idx] + draw(se_r, se_idx.size)),
             qr_v=v_hat * (1.0 + draw(v_rel, v_hat.size)),
         )
-        cb = fit_chain(db, settings.k3_source, use_cvxpy=False, c_neg_min=settings.c_neg_min)
+        cb = fit_chain(db, settings.k3_source, use_cvxpy=False, c_neg_min=settings.c_neg_min,
+                       lengthening_reference=settings.lengthening_reference)
         rows.append([cb.params[k] for k in PARAMETER_NAMES])
     return pd.DataFrame(rows, columns=list(PARAMETER_NAMES))
 
@@ -320,7 +332,8 @@ class AnimalFit:
 def fit_animal(points: pd.DataFrame, animal: str, settings: FitSettings | None = None) -> AnimalFit:
     settings = settings or FitSettings()
     d = Design.from_points(points)
-    chain = fit_chain(d, settings.k3_source, c_neg_min=settings.c_neg_min)
+    chain = fit_chain(d, settings.k3_source, c_neg_min=settings.c_neg_min,
+                      lengthening_reference=settings.lengthening_reference)
     reps = bootstrap_chain(d, chain, settings, animal) if settings.bootstrap_replicates > 0 else None
     alpha = (1.0 - settings.ci_level) / 2.0
     rows = []

@@ -374,8 +374,17 @@ def fit_vmax_inf(act, vmax) -> FitResult:
 
 
 def fit_lengthening(v, force_rel, F_A, c_neg_min: float = -20.0) -> FitResult:
-    """Eq 3.33 (bracketed, docs/errata.md): v0 > 0 and c_neg < -1 from the lengthening points,
-    F/Fmax = F_A * [c_neg (1 + c_neg) / (v/v0 + c_neg) - c_neg] with F_A from the force-activation fit."""
+    """Eq 3.33 from the lengthening points (docs/errata.md "Eq 3.33 revisited"): v0 > 0 and
+    c_neg in (c_neg_min, 0) of ``F = F_A [c_L (1 + c_L) / (v/v0 + c_L) - c_L]``, ``c_L = -c_neg``
+    (Hill's hyperbola continued into lengthening; ``v`` < 0 the shortening velocity).
+
+    ``force_rel`` and ``F_A`` are the counter-force and the isometric force it is relative to, in the
+    same unit (F/Fmax): per release the isometric force just before it (``F1``) or the force-activation
+    model's F_A.  With the factor ``h = F/F_A`` the model velocity is ``v = -v0 c_L (h - 1)/(h + c_L)``;
+    the fit minimises the velocity residuals (the velocities are what is measured; the forces are set),
+    exact for the thesis's two points.  Two points fix ``c_L`` through their velocity ratio, which for
+    h = 1.2 / 1.8 must lie in (2.67, 4) (c_L from 0 to infinity); outside, c_neg ends on a bound and the
+    reason says so."""
     v, y, fa = _finite(v, force_rel, F_A)
     n = v.size
     if n < 2:
@@ -386,36 +395,44 @@ def fit_lengthening(v, force_rel, F_A, c_neg_min: float = -20.0) -> FitResult:
     order = np.argsort(h)
     if np.any(np.diff(v[order]) >= 0):
         raise FitFailed("lengthening points are not monotonic (a larger force did not lengthen the muscle faster): "
-                        "no rising, saturating eq 3.33 curve passes through them")
+                        "no rising eq 3.33 curve passes through them")
+    c_hi = -float(c_neg_min)
+    c_lo = 1e-3
     order = np.argsort(-v)  # slowest lengthening first
     v1, v2 = v[order[0]], v[order[-1]]
     h1, h2 = h[order[0]], h[order[-1]]
-    r = v1 / v2
-    den = r * (1 - h2) - (1 - h1)
-    c0 = ((1 - h1) * h2 - r * (1 - h2) * h1) / den if den != 0 else -1.5
-    if not (c_neg_min < c0 < -1 and math.isfinite(c0)):
-        c0 = max(-max(float(h.max()) * 1.05, 1.05), c_neg_min + 1e-6)
-    v00 = v1 * (h1 + c0) / (c0 * (1 - h1))
+    rho = v1 / v2
+    den = rho * (h2 - 1.0) - (h1 - 1.0)
+    c0 = ((h1 - 1.0) * h2 - rho * (h2 - 1.0) * h1) / den if den != 0 else 1.5
+    if not (c_lo < c0 < c_hi and math.isfinite(c0)):
+        c0 = min(max(c0 if math.isfinite(c0) else 1.5, 2 * c_lo), 0.5 * c_hi)
+    v00 = -v1 * (h1 + c0) / (c0 * (h1 - 1.0))
     if not (v00 > 0 and math.isfinite(v00)):
         v00 = 1.0
+    scale = float(np.max(np.abs(v)))
 
     def res(p):
-        return fa * ForceVelocity.lengthening(v, p[0], p[1]) - y
+        v0, c = p
+        return (-v0 * c * (h - 1.0) / (h + c) - v) / scale  # eq 3.33 solved for v
 
     def jac(p):
         v0, c = p
-        w = v / v0 + c
-        return np.column_stack([fa * c * (1 + c) * v / v0**2 / w**2,
-                                fa * (((1 + 2 * c) * w - c * (1 + c)) / w**2 - 1.0)])
+        return np.column_stack([-c * (h - 1.0) / (h + c), -v0 * (h - 1.0) * h / (h + c) ** 2]) / scale
 
-    sol = least_squares(res, [v00, c0], jac=jac, bounds=([1e-6, c_neg_min], [np.inf, -1.0 - 1e-9]), x_scale=[v00, 0.2])
-    v0, c_neg = (float(x) for x in sol.x)
+    sol = least_squares(res, [v00, c0], jac=jac, bounds=([1e-6, c_lo], [np.inf, c_hi]), x_scale=[v00, 0.5],
+                        xtol=1e-12, ftol=1e-12, gtol=1e-12)
+    v0, c_l = (float(x) for x in sol.x)
+    c_neg = -c_l
     y_hat = fa * ForceVelocity.lengthening(v, v0, c_neg)
     reason = "2 points, 2 parameters: exact fit, R^2 not informative" if n == 2 else ""
-    if c_neg <= c_neg_min + 1e-6:
-        reason = (f"c_neg at its bound {c_neg_min:g} (fits.c_neg_min): the points do not saturate (a nearly "
-                  "linear lengthening branch)")
-    return FitResult("force_velocity_lengthening", n_points=n, r2=r_squared(y, y_hat), reason=reason,
+    if c_l >= c_hi * (1 - 1e-6):
+        reason = (f"c_neg at its bound {c_neg_min:g} (fits.c_neg_min): the velocity ratio of the two steps is at "
+                  "the hyperbola's upper limit (a nearly linear lengthening branch)")
+    elif c_l <= c_lo * (1 + 1e-6):
+        reason = ("c_neg at its bound 0: the velocity ratio of the two steps is below the hyperbola's lower limit "
+                  "(the larger force lengthened the muscle too little)")
+    r2 = r_squared(v, -v0 * c_l * (h - 1.0) / (h + c_l))
+    return FitResult("force_velocity_lengthening", n_points=n, r2=r2, reason=reason,
                      params={"v0": v0, "c_neg": c_neg}, extra={"x": v, "y": y, "fitted": y_hat, "h": h})
 
 

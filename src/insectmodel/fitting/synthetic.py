@@ -23,7 +23,7 @@ def points_from_parameters(
     qr_frequencies_hz=(40.0, 60.0, 80.0),
     qr_shortening_rel=(0.25, 0.5, 0.667),
     qr_lengthening_frequency_hz: float = 80.0,
-    qr_lengthening_rel=(1.1, 1.2),
+    qr_lengthening_rel=(1.2, 1.8),  # section 3.2.4 (finite under eq 3.33 revisited)
     noise_rel: float = 0.0,
     seed: int = 0,
 ) -> pd.DataFrame:

@@ -64,6 +64,9 @@ FL_FREQ_OFFSET: float = float(_FL["freq_offset"])  # eq 3.28
 FL_ACTIVATION_OFFSET: float = float(_FL["activation_offset"])  # eq 3.28
 VMAX_ACTIVATION_CONSTANT: float = float(_FV["vmax_activation_constant"])  # eq 3.35
 C_POS: float = float(item("table_4_1")["fixed"]["c_pos"]["value"])  # section 3.3.5
+LENGTHENING_POLE_MARGIN: float = 0.05
+"""Model choice, not a thesis number: eq 3.33's lengthening hyperbola is used down to 95 % of its pole
+velocity (fv > 40 there) and continued linearly below (docs/errata.md "Eq 3.33 revisited")."""
 
 _UN_TO_MN = 1e-3  # k1 is tabulated in uN
 _N_TO_MN = 1e3  # k3 is tabulated in N/mm^2
@@ -286,9 +289,16 @@ class ForceVelocity:
       ``fv = c_pos (1 + c_pos) / (v / vmax + c_pos) - c_pos`` (0 at v = vmax);
     * ``vmax(act) = vmax_inf * (1 - exp(-act / 0.3))`` (eq 3.35 as the text's numbers require,
       see docs/errata.md "Eq 3.35");
-    * lengthening (v < 0), eq 3.33 normalised so that both branches meet at v = 0 with value 1:
-      ``fv = c_neg (1 + c_neg) / (v / v0 + c_neg) - c_neg``, rising from 1 to ``-c_neg`` for fast
-      lengthening (c_neg < -1 required; docs/errata.md "Eq 3.33").
+    * lengthening (v < 0), eq 3.33 in the only reading under which Table 4.1's v0 and c_neg hold both
+      lengthening counter-forces of section 3.2.4 (1.2 and 1.8 x F_iso; docs/errata.md "Eq 3.33
+      revisited", :mod:`insectmodel.muscle.lengthening_readings`): Hill's hyperbola continued into
+      lengthening with curvature ``c_L = -c_neg`` (> 0) and velocity scale ``v0``,
+      ``fv = c_L (1 + c_L) / (v / v0 + c_L) - c_L``; 1 at v = 0, rising without bound as the
+      lengthening velocity approaches ``c_L v0`` (the pole).  Below ``v_cap = -c_L v0 (1 - delta)``
+      (``delta`` = :data:`LENGTHENING_POLE_MARGIN`, where fv = (1 + c_L)/delta - c_L, > 40 for
+      Table 4.1) the curve continues linearly with its slope there, so it is finite, strictly
+      monotone and C1 everywhere (Newton iterations may step past the pole; no load a muscle can
+      bear reaches it).
 
     The muscle force is ``F_A * fv`` (eqs 3.31/3.33 with the scaling bracketed, docs/errata.md
     "Eqs 3.31 and 3.34"), or ``fl(act, L) * fv`` in the simulation's eq 5.6.
@@ -300,9 +310,9 @@ class ForceVelocity:
     c_pos: float = C_POS
 
     def __post_init__(self):
-        if not self.c_neg < -1.0:
-            raise ValueError(f"ForceVelocity: c_neg must be < -1 for a lengthening curve that rises and "
-                             f"saturates (eq 3.33), got {self.c_neg!r}")
+        if not self.c_neg < 0.0:
+            raise ValueError(f"ForceVelocity: c_neg must be < 0 (lengthening curvature -c_neg > 0, eq 3.33), "
+                             f"got {self.c_neg!r}")
         if not (self.v0 > 0 and self.vmax_inf > 0 and self.c_pos > 0):
             raise ValueError(f"ForceVelocity: vmax_inf, v0 and c_pos must be positive, got "
                              f"vmax_inf={self.vmax_inf!r}, v0={self.v0!r}, c_pos={self.c_pos!r}")
@@ -320,10 +330,26 @@ class ForceVelocity:
         return _out(c_pos * (1.0 + c_pos) / (v / vmax + c_pos) - c_pos)  # eq 3.30
 
     @staticmethod
+    def lengthening_cap(v0, c_neg):
+        """(v_cap mm/s, fv at v_cap, dfv/dv at v_cap in s/mm) of the lengthening branch's linear continuation."""
+        cl = -np.asarray(c_neg, dtype=float)
+        v0 = np.asarray(v0, dtype=float)
+        d = LENGTHENING_POLE_MARGIN
+        v_cap = -cl * v0 * (1.0 - d)
+        f_cap = (1.0 + cl) / d - cl  # eq 3.33 (Hill continuation) at v_cap
+        s_cap = -(1.0 + cl) / (cl * d * d * v0)  # its slope there (< 0)
+        return v_cap, f_cap, s_cap
+
+    @staticmethod
     def lengthening(v, v0, c_neg):
-        """Lengthening hyperbola eq 3.33 normalised to 1 at v = 0 (v <= 0, mm/s); -> -c_neg for v -> -inf."""
+        """Lengthening branch eq 3.33 (v <= 0, mm/s): 1 at v = 0, Hill hyperbola with curvature -c_neg
+        and velocity scale v0, linear below ``v_cap`` (see the class docstring)."""
         v = np.asarray(v, dtype=float)
-        return _out(c_neg * (1.0 + c_neg) / (v / v0 + c_neg) - c_neg)  # eq 3.33 (bracket, see errata)
+        cl = -np.asarray(c_neg, dtype=float)
+        v_cap, f_cap, s_cap = ForceVelocity.lengthening_cap(v0, c_neg)
+        vh = np.maximum(v, v_cap)
+        hyp = cl * (1.0 + cl) / (vh / v0 + cl) - cl  # eq 3.33 (errata "Eq 3.33 revisited")
+        return _out(np.where(v >= v_cap, hyp, f_cap + s_cap * (v - v_cap)))
 
     def relative(self, v, act):
         """Force-velocity factor at shortening velocity ``v`` (mm/s) and activation ``act``."""
@@ -331,29 +357,30 @@ class ForceVelocity:
             if v >= 0.0:
                 vm = max(self.vmax_inf * (1.0 - math.exp(-act / VMAX_ACTIVATION_CONSTANT)), 1e-300)  # eq 3.35
                 return self.c_pos * (1.0 + self.c_pos) / (v / vm + self.c_pos) - self.c_pos  # eq 3.30
-            return self.c_neg * (1.0 + self.c_neg) / (v / self.v0 + self.c_neg) - self.c_neg  # eq 3.33
+            return float(self.lengthening(v, self.v0, self.c_neg))  # eq 3.33
         v = np.asarray(v, dtype=float)
         vm = np.maximum(np.asarray(self.vmax(act), dtype=float), 1e-300)
         vs = np.maximum(v, 0.0)
         vl = np.minimum(v, 0.0)
         short = self.c_pos * (1.0 + self.c_pos) / (vs / vm + self.c_pos) - self.c_pos  # eq 3.30
-        length = self.c_neg * (1.0 + self.c_neg) / (vl / self.v0 + self.c_neg) - self.c_neg  # eq 3.33
+        length = self.lengthening(vl, self.v0, self.c_neg)  # eq 3.33
         return _out(np.where(v >= 0.0, short, length))
 
     def velocity(self, fv, act):
         """Inverse: shortening velocity (mm/s) at which the factor equals ``fv``.
 
-        ``fv`` in (-c_pos, -c_neg); fv <= -c_pos gives +inf, fv >= -c_neg gives -inf (the muscle
-        cannot hold such a load).
+        ``fv`` > -c_pos; fv <= -c_pos gives +inf.  Every lengthening load (fv > 1) has a finite velocity.
         """
         f = np.asarray(fv, dtype=float)
         vm = np.asarray(self.vmax(act), dtype=float)
+        cl = -self.c_neg
+        v_cap, f_cap, s_cap = self.lengthening_cap(self.v0, self.c_neg)
         with np.errstate(divide="ignore", invalid="ignore"):
             u_short = self.c_pos * (1.0 + self.c_pos) / (f + self.c_pos) - self.c_pos  # eq 3.30 solved for v/vmax
-            u_long = self.c_neg * (1.0 + self.c_neg) / (f + self.c_neg) - self.c_neg  # eq 3.33 solved for v/v0
-            v = np.where(f <= 1.0, u_short * vm, u_long * self.v0)
+            u_long = cl * (1.0 + cl) / (f + cl) - cl  # eq 3.33 solved for v/v0
+            v_long = np.where(f <= f_cap, u_long * self.v0, v_cap + (f - f_cap) / s_cap)
+            v = np.where(f <= 1.0, u_short * vm, v_long)
         v = np.where(f <= -self.c_pos, np.inf, v)
-        v = np.where(f >= -self.c_neg, -np.inf, v)
         return _out(v)
 
 
