@@ -64,9 +64,12 @@ FL_FREQ_OFFSET: float = float(_FL["freq_offset"])  # eq 3.28
 FL_ACTIVATION_OFFSET: float = float(_FL["activation_offset"])  # eq 3.28
 VMAX_ACTIVATION_CONSTANT: float = float(_FV["vmax_activation_constant"])  # eq 3.35
 C_POS: float = float(item("table_4_1")["fixed"]["c_pos"]["value"])  # section 3.3.5
-LENGTHENING_POLE_MARGIN: float = 0.05
-"""Model choice, not a thesis number: eq 3.33's lengthening hyperbola is used down to 95 % of its pole
-velocity (fv > 40 there) and continued linearly below (docs/errata.md "Eq 3.33 revisited")."""
+LENGTHENING_MAX_FACTOR: float = 2.0
+"""Model choice, not a thesis number: the largest lengthening force factor F/F_iso.  Eq 3.33 read as
+Hill's continuation rises without bound towards its pole; above the thesis's largest counter-force
+(1.8 x F_iso, section 3.2.4) nothing was measured, so the factor is held at 2.0 beyond (the muscle
+yields, as the classic eccentric plateau of 1.5-2 x F_iso).  Without it an almost inactive muscle could
+not be stretched faster than -c_neg v0 (docs/errata.md "Eq 3.33 revisited")."""
 
 _UN_TO_MN = 1e-3  # k1 is tabulated in uN
 _N_TO_MN = 1e3  # k3 is tabulated in N/mm^2
@@ -293,12 +296,10 @@ class ForceVelocity:
       lengthening counter-forces of section 3.2.4 (1.2 and 1.8 x F_iso; docs/errata.md "Eq 3.33
       revisited", :mod:`insectmodel.muscle.lengthening_readings`): Hill's hyperbola continued into
       lengthening with curvature ``c_L = -c_neg`` (> 0) and velocity scale ``v0``,
-      ``fv = c_L (1 + c_L) / (v / v0 + c_L) - c_L``; 1 at v = 0, rising without bound as the
-      lengthening velocity approaches ``c_L v0`` (the pole).  Below ``v_cap = -c_L v0 (1 - delta)``
-      (``delta`` = :data:`LENGTHENING_POLE_MARGIN`, where fv = (1 + c_L)/delta - c_L, > 40 for
-      Table 4.1) the curve continues linearly with its slope there, so it is finite, strictly
-      monotone and C1 everywhere (Newton iterations may step past the pole; no load a muscle can
-      bear reaches it).
+      ``fv = c_L (1 + c_L) / (v / v0 + c_L) - c_L``; 1 at v = 0, rising towards a pole at
+      ``v = -c_L v0``.  It is used up to ``fv = LENGTHENING_MAX_FACTOR`` (2.0, above the largest
+      measured 1.8) at ``v_cap``, and held there for faster lengthening (the muscle yields), so the
+      curve is finite and continuous and the CE || PE force stays strictly monotone with damping.
 
     The muscle force is ``F_A * fv`` (eqs 3.31/3.33 with the scaling bracketed, docs/errata.md
     "Eqs 3.31 and 3.34"), or ``fl(act, L) * fv`` in the simulation's eq 5.6.
@@ -331,19 +332,18 @@ class ForceVelocity:
 
     @staticmethod
     def lengthening_cap(v0, c_neg):
-        """(v_cap mm/s, fv at v_cap, dfv/dv at v_cap in s/mm) of the lengthening branch's linear continuation."""
+        """(v_cap mm/s, fv at v_cap, slope beyond in s/mm): where eq 3.33 reaches
+        :data:`LENGTHENING_MAX_FACTOR` and the factor is held (slope 0) beyond."""
         cl = -np.asarray(c_neg, dtype=float)
         v0 = np.asarray(v0, dtype=float)
-        d = LENGTHENING_POLE_MARGIN
-        v_cap = -cl * v0 * (1.0 - d)
-        f_cap = (1.0 + cl) / d - cl  # eq 3.33 (Hill continuation) at v_cap
-        s_cap = -(1.0 + cl) / (cl * d * d * v0)  # its slope there (< 0)
-        return v_cap, f_cap, s_cap
+        f_cap = LENGTHENING_MAX_FACTOR
+        v_cap = v0 * (cl * (1.0 + cl) / (f_cap + cl) - cl)  # eq 3.33 (Hill continuation) solved for v
+        return v_cap, f_cap + 0.0 * v_cap, 0.0 * v_cap
 
     @staticmethod
     def lengthening(v, v0, c_neg):
         """Lengthening branch eq 3.33 (v <= 0, mm/s): 1 at v = 0, Hill hyperbola with curvature -c_neg
-        and velocity scale v0, linear below ``v_cap`` (see the class docstring)."""
+        and velocity scale v0, held at ``LENGTHENING_MAX_FACTOR`` below ``v_cap`` (class docstring)."""
         v = np.asarray(v, dtype=float)
         cl = -np.asarray(c_neg, dtype=float)
         v_cap, f_cap, s_cap = ForceVelocity.lengthening_cap(v0, c_neg)
@@ -369,7 +369,8 @@ class ForceVelocity:
     def velocity(self, fv, act):
         """Inverse: shortening velocity (mm/s) at which the factor equals ``fv``.
 
-        ``fv`` > -c_pos; fv <= -c_pos gives +inf.  Every lengthening load (fv > 1) has a finite velocity.
+        ``fv`` in (-c_pos, LENGTHENING_MAX_FACTOR); fv <= -c_pos gives +inf, fv >= the maximum -inf (the
+        muscle yields).  Every load up to twice the isometric force has a finite velocity.
         """
         f = np.asarray(fv, dtype=float)
         vm = np.asarray(self.vmax(act), dtype=float)
@@ -378,9 +379,9 @@ class ForceVelocity:
         with np.errstate(divide="ignore", invalid="ignore"):
             u_short = self.c_pos * (1.0 + self.c_pos) / (f + self.c_pos) - self.c_pos  # eq 3.30 solved for v/vmax
             u_long = cl * (1.0 + cl) / (f + cl) - cl  # eq 3.33 solved for v/v0
-            v_long = np.where(f <= f_cap, u_long * self.v0, v_cap + (f - f_cap) / s_cap)
-            v = np.where(f <= 1.0, u_short * vm, v_long)
+            v = np.where(f <= 1.0, u_short * vm, u_long * self.v0)
         v = np.where(f <= -self.c_pos, np.inf, v)
+        v = np.where(f >= f_cap, -np.inf, v)
         return _out(v)
 
 

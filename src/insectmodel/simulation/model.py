@@ -169,14 +169,19 @@ def ce_velocity(c: Curves, d: Damping, L, act, target_mN):
         C = cp * vm * (P - T)
         disc = np.sqrt(np.maximum(b * b + 4.0 * ds * C, 0.0))
         v_pos = np.where(b > 0, 2.0 * C / (b + disc), (disc - b) / (2.0 * ds))
-        # lengthening (v < 0, T > P): P (cn (1+cn) / (v/v0 + cn) - cn) - dl v = T, times (v + cn v0):
-        #   dl v^2 + (cn (P + dl v0) + T) v - cn v0 (P - T) = 0, the negative root
-        cn = p.c_neg
+        # lengthening (v < 0, T > P), eq 3.33 as Hill's continuation (docs/errata.md "Eq 3.33 revisited"),
+        # cl = -c_neg > 0: P (cl (1+cl) / (v/v0 + cl) - cl) - dl v = T, times (v + cl v0):
+        #   dl v^2 + (cl (P + dl v0) + T) v - cl v0 (P - T) = 0; the root in (-cl v0, 0) is the larger one
+        cl = -p.c_neg
         v0 = p.v0
-        b2 = cn * (P + dl * v0) + T
-        C2 = cn * v0 * (P - T)
+        b2 = cl * (P + dl * v0) + T  # > 0
+        C2 = cl * v0 * (P - T)  # < 0
         disc2 = np.sqrt(np.maximum(b2 * b2 + 4.0 * dl * C2, 0.0))
-        v_neg = np.where(b2 >= 0, (-b2 - disc2) / (2.0 * dl), -2.0 * C2 / (disc2 - b2))
+        v_neg = 2.0 * C2 / (b2 + disc2)
+        # below v_cap the curve is linear (curves.ForceVelocity.lengthening): P (f_cap + s_cap (v - v_cap)) - dl v = T
+        v_cap, f_cap, s_cap = curves.ForceVelocity.lengthening_cap(v0, p.c_neg)
+        v_lin = (T - P * f_cap + P * s_cap * v_cap) / (P * s_cap - dl)
+        v_neg = np.where(v_neg >= v_cap, v_neg, v_lin)
     return np.where(T > P, v_neg, v_pos)
 
 
@@ -201,8 +206,11 @@ class StageModel:
         self.two_ks = 2.0 * self.ks
         self.ds = d.lengthening_mN_s_per_mm * d.shortening_factor
         self.dl = d.lengthening_mN_s_per_mm
-        self.cw_l = p.c_neg * p.v0
-        self.c1w_l = p.c_neg * (1.0 + p.c_neg) * p.v0
+        cl = -p.c_neg  # eq 3.33 as Hill's continuation: curvature -c_neg, velocity scale v0 (errata "Eq 3.33 revisited")
+        self.cl = cl
+        self.cw_l = cl * p.v0
+        self.c1w_l = cl * (1.0 + cl) * p.v0
+        self.v_cap, self.f_cap, self.s_cap = curves.ForceVelocity.lengthening_cap(p.v0, p.c_neg)
         self.any_isotonic = bool(np.any(np.isfinite(self.lse_c)))
         self.set_factors(self.activation_factors(act))
 
@@ -228,9 +236,10 @@ class StageModel:
 
         Both branches of eq 5.6 + damping (eq 3.30 for v >= 0, eq 3.33 for v < 0) have the form
         ``P (c (1 + c) / (v / w + c) - c) - dd v = T`` with (c, w, dd) = (c_pos, vmax, d_short) or
-        (c_neg, v0, d_long); multiplied by (v + c w) this is ``dd v^2 + beta v - gamma = 0`` with
-        ``gamma > 0``, whose positive (shortening) or negative (lengthening) root is taken with the
-        cancellation-free formula.  Call inside ``np.errstate(all="ignore")``.
+        (-c_neg, v0, d_long) (eq 3.33 as Hill's continuation, docs/errata.md "Eq 3.33 revisited");
+        multiplied by (v + c w) this is ``dd v^2 + beta v - gamma = 0``, whose positive (shortening) root
+        or, when lengthening, root in (-c w, 0) is taken with the cancellation-free formula; below
+        ``v_cap`` the lengthening branch is linear (as in the curves).  Call inside ``np.errstate(all="ignore")``.
         """
         p = self.p
         phase = self.freq * (L - self.L0)  # eq 3.29
@@ -255,7 +264,7 @@ class StageModel:
         T = self.ks * lse * lse - pf  # eq 3.11 minus the PE force
         lengthening = T > P
         if lengthening.any():
-            c = np.where(lengthening, p.c_neg, p.c_pos)
+            c = np.where(lengthening, self.cl, p.c_pos)
             cw = np.where(lengthening, self.cw_l, self.cw_s)  # c * w
             c1w = np.where(lengthening, self.c1w_l, self.c1w_s)  # c (1 + c) w
             dd = np.where(lengthening, self.dl, self.ds)
@@ -265,9 +274,19 @@ class StageModel:
         gamma = cw * (P - T)
         sq = np.sqrt(beta * beta + 4.0 * dd * gamma)
         q = -0.5 * (beta + np.copysign(sq, beta))
-        v = np.where((beta > 0) != lengthening, -gamma / q, q / dd)
+        # shortening: the positive root; lengthening (beta > 0 there): the root in (-c w, 0), the larger one
+        v = np.where(beta > 0, -gamma / q, q / dd)
         den = v + cw
         tq = c1w / den
         dF_dv = -P * tq / den - dd  # slope of eq 5.6 + damping (< 0)
         dF_dL = p.Fmax * fl_L * (tq - c) + p.k2 * pf  # (tq - c) = fv, eqs 3.30 / 3.33
+        if lengthening.any():
+            # beyond v_cap eq 3.33 continues linearly (curves.ForceVelocity.lengthening)
+            lin = lengthening & (v < self.v_cap)
+            if lin.any():
+                v_lin = (T - P * self.f_cap + P * self.s_cap * self.v_cap) / (P * self.s_cap - dd)
+                fv_lin = self.f_cap + self.s_cap * (v_lin - self.v_cap)
+                v = np.where(lin, v_lin, v)
+                dF_dv = np.where(lin, P * self.s_cap - dd, dF_dv)
+                dF_dL = np.where(lin, p.Fmax * fl_L * fv_lin + p.k2 * pf, dF_dL)
         return v, (kse + dF_dL) / -dF_dv
