@@ -27,6 +27,18 @@ def test_spearman_on_printed_table_4_1_finds_exactly_the_thesis_pairs():
     assert by_pair[("B", "curv_hyp")] == ""
 
 
+def test_spearman_alpha_is_derived_from_the_nominal_alpha_and_45_pairs():
+    a = T.spearman_alpha()
+    assert a == pytest.approx(1 - 0.95 ** (1 / 45), rel=1e-12)
+    printed = float(item("spearman_chapter_4")["alpha"])
+    assert round(a, 5) == printed  # 0.0011392 rounds to the printed 0.00114
+    assert T.spearman_alpha(0.05, 1) == pytest.approx(0.05)  # one test: no correction
+    t = T.spearman_alpha_table()
+    assert list(t.quantity) == ["alpha"] and int(t.n_pairs.iloc[0]) == 45
+    with pytest.raises(ValueError, match="nominal"):
+        T.spearman_alpha(1.5, 45)
+
+
 def test_fold_variation_row_reproduces_the_printed_row():
     t = T.table_4_1(table_4_1())
     fold = t.set_index("animal").loc[T.FOLD_LABEL]

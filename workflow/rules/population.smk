@@ -19,6 +19,7 @@ rule population_tables:
         spearman=report(RESULTS / "tables" / "spearman_chapter_4.tsv", caption="../report/spearman_chapter_4.rst",
                         category="Chapter 4"),
         weak=RESULTS / "tables" / "weak_correlations_4_4_1.tsv",
+        alpha=RESULTS / "tables" / "spearman_alpha.tsv",
         animals=RESULTS / "tables" / "population_animals.tsv",
     log:
         "logs/population/tables.log",

@@ -20,6 +20,7 @@ with script_logging(snakemake.log[0]) as log:
     T.write_table(T.r2_summary(quality), snakemake.output.r2)
     sp = T.spearman_pairs(m)
     T.write_table(sp, snakemake.output.spearman)
+    T.write_table(T.spearman_alpha_table(), snakemake.output.alpha)
     T.write_table(T.weak_correlations(m), snakemake.output.weak)
     rows = []
     summaries = {animal_of(p): json.loads(Path(p).read_text()) for p in snakemake.input.extraction}

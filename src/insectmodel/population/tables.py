@@ -106,12 +106,34 @@ FIT_OF_PARAMETER = {
 }
 
 
+def spearman_alpha(nominal: float | None = None, n_pairs: int | None = None) -> float:
+    """Per-pair alpha for the multiple comparison of section 4.2.2 (Sidak): ``1 - (1 - nominal)^(1/n)``
+    with the nominal 0.05 (reference file, ``spearman_chapter_4.nominal_alpha``) and n = 45 pairs of the ten
+    Table 4.1 parameters; 0.0011392, which the thesis prints rounded as 0.00114."""
+    if nominal is None:
+        nominal = float(item("spearman_chapter_4")["nominal_alpha"])
+    if n_pairs is None:
+        n_pairs = len(list(itertools.combinations(TABLE_4_1_COLUMNS, 2)))
+    if not (0 < nominal < 1 and n_pairs >= 1):
+        raise ValueError(f"spearman_alpha: nominal must be in (0, 1) and n_pairs >= 1, got {nominal!r}, {n_pairs!r}")
+    return 1.0 - (1.0 - nominal) ** (1.0 / n_pairs)
+
+
+def spearman_alpha_table() -> pd.DataFrame:
+    """The derived alpha with its inputs (compared with the printed 0.00114 in the report)."""
+    n = len(list(itertools.combinations(TABLE_4_1_COLUMNS, 2)))
+    nominal = float(item("spearman_chapter_4")["nominal_alpha"])
+    return pd.DataFrame([dict(quantity="alpha", value=spearman_alpha(nominal, n), nominal_alpha=nominal, n_pairs=n,
+                              method="Sidak: 1 - (1 - nominal)^(1/n_pairs)")])
+
+
 def spearman_pairs(m: pd.DataFrame, alpha: float | None = None) -> pd.DataFrame:
     """Spearman rank correlation of every parameter pair across animals (section 4.2.2): rho, p
-    (scipy's t-approximation, two-sided), whether p < alpha (default: the thesis's 0.00114), and the
-    fit both parameters come from when it is the same one (``same_fit``)."""
+    (scipy's t-approximation, two-sided), whether p < alpha (default: derived from the nominal 0.05 over
+    the 45 pairs, :func:`spearman_alpha`), and the fit both parameters come from when it is the same one
+    (``same_fit``)."""
     if alpha is None:
-        alpha = float(item("spearman_chapter_4")["alpha"])
+        alpha = spearman_alpha()
     rows = []
     for a, b in itertools.combinations(TABLE_4_1_COLUMNS, 2):
         x, y = m[a].to_numpy(float), m[b].to_numpy(float)

@@ -191,6 +191,9 @@ REGISTRY: tuple[Item, ...] = (
     Item("spearman_chapter_4", "result", 4, "", "Spearman rank correlations of all 45 parameter pairs",
          "4.2.2, 4.3.6", "fits", ("tables/spearman_chapter_4.tsv",), reference="spearman_chapter_4",
          compare="pairs", short_label="Spearman pairs"),
+    Item("spearman_alpha", "result", 4, "", "Spearman alpha derived from the nominal 0.05 over the 45 pairs (Sidak)",
+         "4.2.2", "fits", ("tables/spearman_alpha.tsv",), reference="spearman_chapter_4", compare="keyed",
+         short_label="Spearman alpha", keyed=Keyed("quantity", "value", ("quantity",), (("alpha", "alpha"),))),
     # ---------------------------------------------------------------- chapter 5
     _tab(5, 1, "Simulation performance (NRMSD) of all muscles", "5.3.3", "simulation", reference="table_5_1"),
     _fig(5, 1, "Overview of the four model configurations", "5.2.1.4", "report", schematic=True),
