@@ -198,15 +198,19 @@ def test_force_velocity_branches_meet_and_hill_shape():
     v = np.linspace(-50, vm, 401)
     y = fv.relative(v, act)
     assert np.all(np.diff(y) <= 0)  # force falls monotonically with shortening velocity
-    assert np.all(np.diff(y[v > fv.lengthening_cap(p.v0, p.c_neg)[0]]) < 0)  # strictly, up to the yield plateau
+    assert np.all(np.diff(y) < 0)  # strictly, also on the saturating continuation
     # eq 3.33 as Hill's continuation (errata "Eq 3.33 revisited"): 1.8 x at a finite lengthening velocity,
     # below the pole -c_neg v0; hyperbolic down to v_cap, linear (C1) beyond
     cl = -p.c_neg
     v18 = p.v0 * (cl * (1 + cl) / (1.8 + cl) - cl)
     assert -cl * p.v0 < v18 < 0 and fv.relative(v18, act) == pytest.approx(1.8)
-    v_cap, f_cap, s_cap = fv.lengthening_cap(p.v0, p.c_neg)
-    assert -cl * p.v0 < v_cap < v18 and fv.relative(v_cap, act) == pytest.approx(f_cap) and f_cap == 2.0
-    assert s_cap == 0 and fv.relative(-1e6, act) == pytest.approx(2.0)  # held beyond: the muscle yields
+    v_j, f_j, w = fv.lengthening_cap(p.v0, p.c_neg)
+    assert -cl * p.v0 < v_j < v18 and fv.relative(v_j, act) == pytest.approx(f_j) and f_j == 2.25
+    h = 1e-7  # the saturating continuation joins with the hyperbola's slope (C1) and levels off at 2.5
+    left = (fv.relative(v_j, act) - fv.relative(v_j - h, act)) / h
+    right = (fv.relative(v_j + h, act) - fv.relative(v_j, act)) / h
+    assert left == pytest.approx(right, rel=1e-4) and w > 0
+    assert fv.relative(-1e6, act) == pytest.approx(2.5, abs=1e-3) and fv.relative(-1e6, act) < 2.5
     # classical Hill: at v = vmax/2 with c = 0.5: 0.5*1.5/(0.5+0.5) - 0.5 = 0.25
     assert fv.relative(vm / 2, act) == pytest.approx(0.25)
 
@@ -215,14 +219,13 @@ def test_force_velocity_inverse():
     p = PARAMS["I"]
     fv = ForceVelocity(p.vmax_inf, p.v0, p.c_neg)
     for act in (0.2, 0.3, 0.4, 1.0):
-        v_cap = fv.lengthening_cap(p.v0, p.c_neg)[0]  # below it the factor is held (not invertible)
-        v = np.concatenate([np.linspace(0.999 * v_cap, 0, 11), np.linspace(0, fv.vmax(act), 11)])
+        v = np.concatenate([np.linspace(-20, 0, 11), np.linspace(0, fv.vmax(act), 11)])
         assert np.allclose(fv.velocity(fv.relative(v, act), act), v, atol=1e-9)
     assert fv.velocity(-p.c_neg + 0.01, 0.4) < 0
-    f = np.array([1.01, 1.2, 1.8, 1.99])  # every load up to 2 x F_iso has a finite velocity
+    f = np.array([1.01, 1.2, 1.8, 2.25, 2.4, 2.499])  # every load below 2.5 x F_iso has a finite velocity
     assert np.isfinite(fv.velocity(f, 0.4)).all()
     assert np.allclose(fv.relative(fv.velocity(f, 0.4), 0.4), f)
-    assert fv.velocity(2.0, 0.4) == -np.inf
+    assert fv.velocity(2.5, 0.4) == -np.inf
     assert fv.velocity(-0.5, 0.4) == np.inf
 
 

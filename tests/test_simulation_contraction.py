@@ -33,6 +33,35 @@ def test_velocity_inverts_eq_5_6_and_its_derivative():
         assert np.allclose((v2 - v) / 1e-7, dv, rtol=1e-3, atol=1e-3)
 
 
+def test_velocity_on_every_lengthening_branch_of_eq_3_33():
+    """Stretched SE, weak activation: the hyperbolic part of eq 3.33 (Hill continuation), its saturating
+    continuation beyond 2.25 x F_iso and pure damping (no active force) all solve eq 5.6; the closed-form
+    ce_velocity agrees with the integrator's StageModel."""
+    from insectmodel.muscle import curves as mc
+    from insectmodel.simulation.model import ce_velocity
+    p = params(*"ABCDEFGHI")
+    c = Curves(p)
+    rng = np.random.default_rng(5)
+    seen = set()
+    for _ in range(60):
+        L = rng.uniform(1.25, 1.41, 9)
+        act = rng.choice([0.0, 0.12, 0.2, 0.3, 0.5], 9) * rng.uniform(0.9, 1.1, 9)
+        sm = StageModel(c, DAMP, act, np.full(9, REST), np.full(9, np.inf))
+        with np.errstate(all="ignore"):
+            v, dv = sm.velocity(L)
+            v2, _ = sm.velocity(L + 1e-8)
+            vc = ce_velocity(c, DAMP, L, act, c.se_force(REST - L))
+        assert np.allclose(ce_force(c, DAMP, L, v, act), c.se_force(REST - L), rtol=1e-9, atol=1e-7)
+        assert np.allclose(vc, v, rtol=1e-7, atol=1e-9)
+        assert np.allclose((v2 - v) / 1e-8, dv, rtol=2e-3, atol=1e-2)
+        P = p.Fmax * c.force_length(act, L)
+        fvv = np.where(P > 0, (c.se_force(REST - L) - c.passive(L) + DAMP.lengthening_mN_s_per_mm * v) / np.where(P > 0, P, 1), np.nan)
+        seen |= {"hyperbola" for f in fvv if 1 < f < mc.LENGTHENING_HYPERBOLA_MAX}
+        seen |= {"saturating" for f in fvv if mc.LENGTHENING_HYPERBOLA_MAX < f < mc.LENGTHENING_MAX_FACTOR}
+        seen |= {"damping" for pp, vv in zip(P, v) if pp == 0 and vv < 0}
+    assert seen == {"hyperbola", "saturating", "damping"}
+
+
 def _run(p, stim, tau, scaling, isotonic, dt=1e-3, T=0.8):
     t = step_grid(T, dt, stim, 1e-3)
     both = np.sort(np.r_[t, stage_times(t)])

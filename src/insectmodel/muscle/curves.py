@@ -64,12 +64,14 @@ FL_FREQ_OFFSET: float = float(_FL["freq_offset"])  # eq 3.28
 FL_ACTIVATION_OFFSET: float = float(_FL["activation_offset"])  # eq 3.28
 VMAX_ACTIVATION_CONSTANT: float = float(_FV["vmax_activation_constant"])  # eq 3.35
 C_POS: float = float(item("table_4_1")["fixed"]["c_pos"]["value"])  # section 3.3.5
-LENGTHENING_MAX_FACTOR: float = 2.0
-"""Model choice, not a thesis number: the largest lengthening force factor F/F_iso.  Eq 3.33 read as
-Hill's continuation rises without bound towards its pole; above the thesis's largest counter-force
-(1.8 x F_iso, section 3.2.4) nothing was measured, so the factor is held at 2.0 beyond (the muscle
-yields, as the classic eccentric plateau of 1.5-2 x F_iso).  Without it an almost inactive muscle could
-not be stretched faster than -c_neg v0 (docs/errata.md "Eq 3.33 revisited")."""
+LENGTHENING_HYPERBOLA_MAX: float = 2.25
+LENGTHENING_MAX_FACTOR: float = 2.5
+"""Model choices, not thesis numbers (docs/errata.md "Eq 3.33 revisited").  Eq 3.33 read as Hill's
+continuation rises without bound towards its pole at v = c_neg v0; it is used as printed up to the factor
+2.25 (= 1.8 / 0.8: the thesis's largest counter-force over the 80 % fatigue floor of section 3.2.4, the
+largest F2/F1 an admitted lengthening release can have) and continued beyond by a second, saturating
+hyperbola that joins it with the same slope (C1) and levels off at 2.5 x F_iso (the muscle yields).
+Without the plateau an almost inactive muscle could not be stretched faster than -c_neg v0."""
 
 _UN_TO_MN = 1e-3  # k1 is tabulated in uN
 _N_TO_MN = 1e3  # k3 is tabulated in N/mm^2
@@ -297,9 +299,10 @@ class ForceVelocity:
       revisited", :mod:`insectmodel.muscle.lengthening_readings`): Hill's hyperbola continued into
       lengthening with curvature ``c_L = -c_neg`` (> 0) and velocity scale ``v0``,
       ``fv = c_L (1 + c_L) / (v / v0 + c_L) - c_L``; 1 at v = 0, rising towards a pole at
-      ``v = -c_L v0``.  It is used up to ``fv = LENGTHENING_MAX_FACTOR`` (2.0, above the largest
-      measured 1.8) at ``v_cap``, and held there for faster lengthening (the muscle yields), so the
-      curve is finite and continuous and the CE || PE force stays strictly monotone with damping.
+      ``v = -c_L v0``.  It is used up to ``fv = LENGTHENING_HYPERBOLA_MAX`` (2.25 = 1.8 / 0.8) at
+      ``v_j`` and continued by a saturating hyperbola with the same slope there, levelling off at
+      ``LENGTHENING_MAX_FACTOR`` (2.5; the muscle yields above), so the curve is finite, C1 and strictly
+      monotone (:meth:`lengthening_cap`).
 
     The muscle force is ``F_A * fv`` (eqs 3.31/3.33 with the scaling bracketed, docs/errata.md
     "Eqs 3.31 and 3.34"), or ``fl(act, L) * fv`` in the simulation's eq 5.6.
@@ -332,24 +335,31 @@ class ForceVelocity:
 
     @staticmethod
     def lengthening_cap(v0, c_neg):
-        """(v_cap mm/s, fv at v_cap, slope beyond in s/mm): where eq 3.33 reaches
-        :data:`LENGTHENING_MAX_FACTOR` and the factor is held (slope 0) beyond."""
+        """(v_j mm/s, f_j, w mm/s) of the lengthening branch's saturating continuation: eq 3.33 (Hill's
+        continuation) reaches f_j = :data:`LENGTHENING_HYPERBOLA_MAX` at v_j; for v < v_j
+        ``fv = F_M - (F_M - f_j) w / (w + v_j - v)`` (F_M = :data:`LENGTHENING_MAX_FACTOR`), whose slope at
+        v_j equals the hyperbola's."""
         cl = -np.asarray(c_neg, dtype=float)
         v0 = np.asarray(v0, dtype=float)
-        f_cap = LENGTHENING_MAX_FACTOR
-        v_cap = v0 * (cl * (1.0 + cl) / (f_cap + cl) - cl)  # eq 3.33 (Hill continuation) solved for v
-        return v_cap, f_cap + 0.0 * v_cap, 0.0 * v_cap
+        f_j = LENGTHENING_HYPERBOLA_MAX
+        v_j = v0 * (cl * (1.0 + cl) / (f_j + cl) - cl)  # eq 3.33 (Hill continuation) solved for v
+        slope = cl * (1.0 + cl) / (v0 * (v_j / v0 + cl) ** 2)  # |dfv/dv| of the hyperbola at v_j
+        w = (LENGTHENING_MAX_FACTOR - f_j) / slope
+        return v_j, f_j + 0.0 * v_j, w
 
     @staticmethod
     def lengthening(v, v0, c_neg):
         """Lengthening branch eq 3.33 (v <= 0, mm/s): 1 at v = 0, Hill hyperbola with curvature -c_neg
-        and velocity scale v0, held at ``LENGTHENING_MAX_FACTOR`` below ``v_cap`` (class docstring)."""
+        and velocity scale v0 up to the factor 2.25, then the saturating C1 continuation to 2.5
+        (class docstring, :meth:`lengthening_cap`)."""
         v = np.asarray(v, dtype=float)
         cl = -np.asarray(c_neg, dtype=float)
-        v_cap, f_cap, s_cap = ForceVelocity.lengthening_cap(v0, c_neg)
-        vh = np.maximum(v, v_cap)
+        v_j, f_j, w = ForceVelocity.lengthening_cap(v0, c_neg)
+        vh = np.maximum(v, v_j)
         hyp = cl * (1.0 + cl) / (vh / v0 + cl) - cl  # eq 3.33 (errata "Eq 3.33 revisited")
-        return _out(np.where(v >= v_cap, hyp, f_cap + s_cap * (v - v_cap)))
+        e = np.maximum(v_j - v, 0.0)
+        sat = LENGTHENING_MAX_FACTOR - (LENGTHENING_MAX_FACTOR - f_j) * w / (w + e)
+        return _out(np.where(v >= v_j, hyp, sat))
 
     def relative(self, v, act):
         """Force-velocity factor at shortening velocity ``v`` (mm/s) and activation ``act``."""
@@ -370,18 +380,20 @@ class ForceVelocity:
         """Inverse: shortening velocity (mm/s) at which the factor equals ``fv``.
 
         ``fv`` in (-c_pos, LENGTHENING_MAX_FACTOR); fv <= -c_pos gives +inf, fv >= the maximum -inf (the
-        muscle yields).  Every load up to twice the isometric force has a finite velocity.
+        muscle yields).  Every load below 2.5 x the isometric force has a finite velocity.
         """
         f = np.asarray(fv, dtype=float)
         vm = np.asarray(self.vmax(act), dtype=float)
         cl = -self.c_neg
-        v_cap, f_cap, s_cap = self.lengthening_cap(self.v0, self.c_neg)
+        v_j, f_j, w = self.lengthening_cap(self.v0, self.c_neg)
+        fm = LENGTHENING_MAX_FACTOR
         with np.errstate(divide="ignore", invalid="ignore"):
             u_short = self.c_pos * (1.0 + self.c_pos) / (f + self.c_pos) - self.c_pos  # eq 3.30 solved for v/vmax
             u_long = cl * (1.0 + cl) / (f + cl) - cl  # eq 3.33 solved for v/v0
-            v = np.where(f <= 1.0, u_short * vm, u_long * self.v0)
+            v_sat = v_j - w * ((fm - f_j) / (fm - f) - 1.0)  # the saturating continuation solved for v
+            v = np.where(f <= 1.0, u_short * vm, np.where(f <= f_j, u_long * self.v0, v_sat))
         v = np.where(f <= -self.c_pos, np.inf, v)
-        v = np.where(f >= f_cap, -np.inf, v)
+        v = np.where(f >= fm, -np.inf, v)
         return _out(v)
 
 

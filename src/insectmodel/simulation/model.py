@@ -147,6 +147,24 @@ def ce_force(c: Curves, d: Damping, L, v, act):
     return p.Fmax * c.force_length(act, L) * c.force_velocity(v, act) + c.passive(L) - damp
 
 
+def v_j_of(p) -> np.ndarray:
+    return curves.ForceVelocity.lengthening_cap(p.v0, p.c_neg)[0]
+
+
+def _saturated_velocity(P, T, dd, v_j, f_j, w):
+    """CE velocity on the saturating continuation of eq 3.33 (v < v_j): solves
+    ``P (F_M - (F_M - f_j) w / (w + e)) - dd (v_j - e) = T`` for ``e = v_j - v > 0`` (a quadratic,
+    ``dd e^2 + b e + c0 = 0`` with c0 < 0 when the solution lies beyond v_j), and its d/dP-free form."""
+    fm = curves.LENGTHENING_MAX_FACTOR
+    D = fm - f_j
+    K = P * fm - dd * v_j - T
+    b = K + dd * w
+    c0 = w * (K - P * D)
+    sq = np.sqrt(np.maximum(b * b - 4.0 * dd * c0, 0.0))
+    e = np.where(b > 0, -2.0 * c0 / (b + sq), (sq - b) / (2.0 * dd))
+    return v_j - np.maximum(e, 0.0)
+
+
 def ce_velocity(c: Curves, d: Damping, L, act, target_mN):
     """Solve eq 5.6 (+ damping) for the CE shortening velocity at which CE || PE carries ``target_mN``.
 
@@ -178,10 +196,8 @@ def ce_velocity(c: Curves, d: Damping, L, act, target_mN):
         C2 = cl * v0 * (P - T)  # < 0
         disc2 = np.sqrt(np.maximum(b2 * b2 + 4.0 * dl * C2, 0.0))
         v_neg = 2.0 * C2 / (b2 + disc2)
-        # below v_cap the curve is linear (curves.ForceVelocity.lengthening): P (f_cap + s_cap (v - v_cap)) - dl v = T
-        v_cap, f_cap, s_cap = curves.ForceVelocity.lengthening_cap(v0, p.c_neg)
-        v_lin = (T - P * f_cap + P * s_cap * v_cap) / (P * s_cap - dl)
-        v_neg = np.where(v_neg >= v_cap, v_neg, v_lin)
+        # beyond v_j the saturating continuation (curves.ForceVelocity.lengthening_cap)
+        v_neg = np.where(v_neg >= v_j_of(p), v_neg, _saturated_velocity(P, T, dl, *curves.ForceVelocity.lengthening_cap(v0, p.c_neg)))
     return np.where(T > P, v_neg, v_pos)
 
 
@@ -210,7 +226,7 @@ class StageModel:
         self.cl = cl
         self.cw_l = cl * p.v0
         self.c1w_l = cl * (1.0 + cl) * p.v0
-        self.v_cap, self.f_cap, self.s_cap = curves.ForceVelocity.lengthening_cap(p.v0, p.c_neg)
+        self.v_j, self.f_j, self.w_j = curves.ForceVelocity.lengthening_cap(p.v0, p.c_neg)
         self.any_isotonic = bool(np.any(np.isfinite(self.lse_c)))
         self.set_factors(self.activation_factors(act))
 
@@ -238,8 +254,8 @@ class StageModel:
         ``P (c (1 + c) / (v / w + c) - c) - dd v = T`` with (c, w, dd) = (c_pos, vmax, d_short) or
         (-c_neg, v0, d_long) (eq 3.33 as Hill's continuation, docs/errata.md "Eq 3.33 revisited");
         multiplied by (v + c w) this is ``dd v^2 + beta v - gamma = 0``, whose positive (shortening) root
-        or, when lengthening, root in (-c w, 0) is taken with the cancellation-free formula; below
-        ``v_cap`` the lengthening branch is linear (as in the curves).  Call inside ``np.errstate(all="ignore")``.
+        or, when lengthening, root in (-c w, 0) is taken with the cancellation-free formula; beyond
+        ``v_j`` the lengthening branch is the saturating continuation (as in the curves).  Call inside ``np.errstate(all="ignore")``.
         """
         p = self.p
         phase = self.freq * (L - self.L0)  # eq 3.29
@@ -281,12 +297,14 @@ class StageModel:
         dF_dv = -P * tq / den - dd  # slope of eq 5.6 + damping (< 0)
         dF_dL = p.Fmax * fl_L * (tq - c) + p.k2 * pf  # (tq - c) = fv, eqs 3.30 / 3.33
         if lengthening.any():
-            # beyond v_cap eq 3.33 continues linearly (curves.ForceVelocity.lengthening)
-            lin = lengthening & (v < self.v_cap)
-            if lin.any():
-                v_lin = (T - P * self.f_cap + P * self.s_cap * self.v_cap) / (P * self.s_cap - dd)
-                fv_lin = self.f_cap + self.s_cap * (v_lin - self.v_cap)
-                v = np.where(lin, v_lin, v)
-                dF_dv = np.where(lin, P * self.s_cap - dd, dF_dv)
-                dF_dL = np.where(lin, p.Fmax * fl_L * fv_lin + p.k2 * pf, dF_dL)
+            # beyond v_j eq 3.33 continues as a saturating hyperbola (curves.ForceVelocity.lengthening_cap)
+            sat = lengthening & (v < self.v_j)
+            if sat.any():
+                v_s = _saturated_velocity(P, T, dd, self.v_j, self.f_j, self.w_j)
+                D = curves.LENGTHENING_MAX_FACTOR - self.f_j
+                den_s = self.w_j + self.v_j - v_s
+                fv_s = curves.LENGTHENING_MAX_FACTOR - D * self.w_j / den_s
+                v = np.where(sat, v_s, v)
+                dF_dv = np.where(sat, -P * D * self.w_j / den_s ** 2 - dd, dF_dv)
+                dF_dL = np.where(sat, p.Fmax * fl_L * fv_s + p.k2 * pf, dF_dL)
         return v, (kse + dF_dL) / -dF_dv
