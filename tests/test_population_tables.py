@@ -106,3 +106,19 @@ def test_force_length_r2_per_level_as_the_thesis_reports_it():
     assert s.loc["force_length_per_level", "n"] == 4
     assert s.loc["force_length_per_level", "mean"] == pytest.approx(per_level.r2.mean())
     assert s.loc["force_length_per_level", "sd"] == pytest.approx(per_level.r2.std(ddof=1))
+
+
+def test_fig_3_16_at_print_resolution_with_and_without_a_lengthening_fit(tmp_path):
+    import math
+
+    from PIL import Image
+
+    from insectmodel.population.figures import FIGURE_DPI, fig_3_16
+    p = HillParameters.from_table_4_1("D")
+    pts = points_from_parameters(p)
+    ok = fig_3_16("D", pts, p.to_dict(), tmp_path / "ok.png")
+    failed = fig_3_16("D", pts, dict(p.to_dict(), v0=math.nan, c_neg=math.nan), tmp_path / "failed.png")
+    for path in (ok, failed):
+        w, h = Image.open(path).size
+        assert FIGURE_DPI >= 300 and w > 2000 and h > 500  # four panels at print resolution
+    assert ok.read_bytes() != failed.read_bytes()  # the failed lengthening branch is visibly different

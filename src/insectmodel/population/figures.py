@@ -34,10 +34,14 @@ from insectmodel.muscle.parameters import HillParameters  # noqa: E402
 L_PLOT = np.linspace(WORKING_RANGE_MM[0] - 0.05, WORKING_RANGE_MM[1] + 0.05, 200)
 
 
+FIGURE_DPI = 300
+
+
 def _save(fig, path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=80, metadata={"Software": None})
+    # print resolution (issue 13: 80 dpi gave 400 x 290 px), labels kept inside the canvas
+    fig.savefig(path, dpi=FIGURE_DPI, bbox_inches="tight", pad_inches=0.04, metadata={"Software": None})
     plt.close(fig)
     return path
 
@@ -246,25 +250,60 @@ def fig_3_15(animal, p, inter_df, path):
 
 
 def fig_3_16(animal, pts, p, path):
-    c = _partial(p)
+    """Force-velocity model at each measured activation level and predicted at activation 1 (Fig 3.16):
+    solid over the velocities with data, dashed beyond (the thesis's convention); a branch whose fit
+    failed is not drawn and the panel says so."""
     Fmax = p.get("Fmax", math.nan)
     data = _fv_points(pts, Fmax)
     levels = sorted(data) + [1.0]
-    fig, axes = plt.subplots(1, len(levels), figsize=(3.6 * len(levels), 3.4), squeeze=False)
+    fa_ok = all(math.isfinite(p.get(k, math.nan)) for k in ("Fmax", "A", "B"))
+    short_ok = fa_ok and math.isfinite(p.get("vmax_inf", math.nan))
+    long_ok = short_ok and all(math.isfinite(p.get(k, math.nan)) for k in ("v0", "c_neg"))
+    fv = (ForceVelocity(p["vmax_inf"], p["v0"] if long_ok else 1.0, p["c_neg"] if long_ok else -1.5,
+                        p.get("c_pos", 0.5)) if short_ok else None)
+    fa = ForceActivation(p["Fmax"], p["A"], p["B"]) if fa_ok else None
+    v_len = np.concatenate([v[v < 0] for v, _ in data.values()]) if data else np.array([])
+    v_lo = -max(1.5 * float(np.abs(v_len).max()) if v_len.size else 0.5, 0.5)
+    fig, axes = plt.subplots(1, len(levels), figsize=(2.6 * len(levels), 2.9), squeeze=False)
     for ax, lev in zip(axes[0], levels):
+        vm = fv.vmax(lev) if fv else math.nan
         if lev in data:
             v, y = data[lev]
-            ax.plot(v, y, "s", mfc="none", color="k")
-        if c["velocity"] and c["activation"]:
-            fa = c["activation"].relative(lev)
-            v = np.linspace(-3, c["velocity"].vmax(lev), 300)
-            ax.plot(v, fa * c["velocity"].relative(v, lev), "k-")
+            ax.plot(v, y, "s", mfc="none", color="k", ms=4)
+            d_lo, d_hi = float(v.min()), float(v.max())
+        else:
+            d_lo = d_hi = 0.0
+        notes = []
+        if fv is not None:
+            g = fa.relative(lev)
+            vs = np.linspace(0, vm, 200)
+            ys = g * fv.relative(vs, lev)
+            inside = vs <= d_hi
+            ax.plot(vs[inside], ys[inside], "k-", lw=1)
+            ax.plot(vs[~inside], ys[~inside], "k--", lw=1)
+            if long_ok:
+                vl = np.linspace(v_lo, 0, 200)
+                yl = g * fv.relative(vl, lev)
+                inside = vl >= d_lo
+                ax.plot(vl[inside], yl[inside], "k-", lw=1)
+                ax.plot(vl[~inside], yl[~inside], "k--", lw=1)
+            else:
+                notes.append("lengthening fit failed")
+        else:
+            notes.append("force-velocity fit failed")
+        if notes:
+            ax.text(0.03, 0.05, "\n".join(notes), transform=ax.transAxes, color="tab:red", fontsize=7)
         ax.axvline(0, color="0.7", lw=0.5)
-        ax.set_title(f"activation {lev:g}" + (" (predicted)" if lev not in data else ""), fontsize=9)
-        ax.set_xlabel("shortening velocity (mm/s)")
-        ax.set_ylabel("force / Fmax")
+        ax.set_xlim(v_lo, max(vm if math.isfinite(vm) else 1.0, 0.5) * 1.05)
+        ax.set_ylim(bottom=0)
+        ax.text(0.97, 0.95, f"{lev:g}", transform=ax.transAxes, ha="right", va="top", fontsize=8)
+        ax.set_title(chr(ord("a") + levels.index(lev)) + (" (predicted)" if lev not in data else ""), fontsize=8,
+                     loc="left")
+        ax.set_xlabel("velocity (mm/s)", fontsize=8)
+        ax.tick_params(labelsize=7)
+    axes[0][0].set_ylabel("normalised force (F/Fmax)", fontsize=8)
     fig.suptitle(f"Fig 3.16 (muscle {animal}): force-velocity model (eqs 3.30-3.35) with data", fontsize=9)
-    fig.subplots_adjust(wspace=0.35, left=0.05, right=0.98, top=0.84, bottom=0.15)
+    fig.subplots_adjust(wspace=0.3, left=0.07, right=0.98, top=0.82, bottom=0.18)
     return _save(fig, path)
 
 
