@@ -122,3 +122,21 @@ def test_fig_3_16_at_print_resolution_with_and_without_a_lengthening_fit(tmp_pat
         w, h = Image.open(path).size
         assert FIGURE_DPI >= 300 and w > 2000 and h > 500  # four panels at print resolution
     assert ok.read_bytes() != failed.read_bytes()  # the failed lengthening branch is visibly different
+
+
+def test_chapter_4_ranges_cover_the_registered_quantities_and_resolve_in_the_reference():
+    from insectmodel.report import registry
+    from insectmodel.report.compare import Tolerance, compare_keyed
+    r = T.chapter_4_ranges(table_4_1())
+    assert set(r.quantity) == set(registry.CHAPTER_4_RANGE_QUANTITIES)
+    spec = next(i for i in registry.REGISTRY if i.key == "chapter_4_ranges").keyed
+    cmp = compare_keyed("chapter_4_ranges", r, item("hill_curve_checks_chapter_4"), spec, Tolerance(rel=0.05, abs=0.0))
+    assert cmp.n_compared == len(registry.CHAPTER_4_RANGE_QUANTITIES)
+    # from the printed Table 4.1 the text's numbers come back within 5 % except the Fig 4.3b read-off
+    # (force at act 0.2 'from 20 mN': 16.0 mN) and the amplitude/fold values the text rounds
+    beyond = {row for row, cells in zip(cmp.rows, cmp.cells) if cells[0].beyond}
+    assert "force_at_activation_0_2_mN.range.0" in beyond and len(beyond) <= 5
+    # a perturbed parameter matrix moves the ranges (the table is computed, not read back)
+    m = table_4_1().copy()
+    m.loc["H", "k3"] = 40.0
+    assert T.chapter_4_ranges(m).set_index("quantity").loc["k3_N_mm2.range.1", "value"] == 40.0

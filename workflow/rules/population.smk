@@ -20,11 +20,14 @@ rule population_tables:
                         category="Chapter 4"),
         weak=RESULTS / "tables" / "weak_correlations_4_4_1.tsv",
         alpha=RESULTS / "tables" / "spearman_alpha.tsv",
+        ranges=RESULTS / "tables" / "chapter_4_ranges.tsv",
+        fig_3_12_r2=RESULTS / "tables" / "fig_3_12_r2.tsv",
         animals=RESULTS / "tables" / "population_animals.tsv",
     log:
         "logs/population/tables.log",
     params:
         all_animals=ANIMALS,
+        example_animal=EXAMPLE_ANIMAL,
     conda:
         ENV
     script:

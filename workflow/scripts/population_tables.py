@@ -21,6 +21,8 @@ with script_logging(snakemake.log[0]) as log:
     sp = T.spearman_pairs(m)
     T.write_table(sp, snakemake.output.spearman)
     T.write_table(T.spearman_alpha_table(), snakemake.output.alpha)
+    T.write_table(T.chapter_4_ranges(m), snakemake.output.ranges)
+    T.write_table(T.fig_3_12_r2(quality, snakemake.params.example_animal), snakemake.output.fig_3_12_r2)
     T.write_table(T.weak_correlations(m), snakemake.output.weak)
     rows = []
     summaries = {animal_of(p): json.loads(Path(p).read_text()) for p in snakemake.input.extraction}

@@ -45,6 +45,11 @@ r2_summary_chapter_3:
   force_velocity_60Hz: {mean: 0.997, sd: 0.007}
   force_velocity_80Hz: {mean: 0.998, sd: 0.003}
 
+fig_3_12_r2:
+  source: "section 3.3.4 (example muscle: 'good fits to the data in Figs. 3.12a (R^2 = 0.83) and 3.12b (R^2 = 0.91)'; per activation level)"
+  a: 0.83
+  b: 0.91
+
 spearman_chapter_4:
   source: "section 4.2.2 and 4.3.6"
   alpha: 0.00114
@@ -78,6 +83,14 @@ hill_curve_checks_chapter_4:
   half_max_activation: {range: [0.15, 0.38], muscles: [G, B], source: "section 4.3.3"}
   vmax_at_activation_1_mm_s: {range: [5.4, 6.8], source: "section 4.3.5"}
   force_length_fig_4_4a1: {max_normalised_force: [0.25, 0.7], peak_length_mm: [1.8, 1.6], source: "section 4.3.4 (Fig 4.4a1)"}
+  # issue 13: the further ranges the text of 4.3.2-4.3.5 states (compared in the report, tables/chapter_4_ranges.tsv)
+  k3_N_mm2: {range: [8, 31], fold: 3.8, source: "section 4.3.2 (absolute range 8 to 31 N/mm^2, 3.8-fold)"}
+  A: {range: [6.3, 11.4], fold: 1.8, source: "section 4.3.3"}
+  B: {range: [0.12, 0.32], fold: 2.7, source: "section 4.3.3"}
+  Fmax_mN: {range: [54, 197], fold: 3.7, source: "section 4.3.3 and 4.3.5 (Fig 4.6d2: force range at zero velocity 54 to 197 mN)"}
+  force_at_activation_0_2_mN: {range: [20, 130], source: "section 4.3.3 (Fig 4.3b: 'from 20 mN up to approximately 130 mN')"}
+  curv_hyp: {range: [3.23, 6.22], fold: 1.9, source: "section 4.3.4"}
+  vmax_inf_mm_s: {range: [5.6, 7.05], source: "section 4.3.5"}
 
 # ---- Chapter 2: stepping simulations (stepping area) ----
 table_2_1:

@@ -158,8 +158,79 @@ def weak_correlations(m: pd.DataFrame) -> pd.DataFrame:
         ok = np.isfinite(x) & np.isfinite(y)
         r = float(np.corrcoef(x[ok], y[ok])[0, 1]) if ok.sum() >= 3 else math.nan
         rho, p = spearmanr(x[ok], y[ok]) if ok.sum() >= 3 else (math.nan, math.nan)
-        rows.append(dict(parameter_a=a, parameter_b=b, r2=r * r, thesis_r2=pair.get("r2", math.nan),
+        rows.append(dict(pair=f"{a}-{b}", parameter_a=a, parameter_b=b, r2=r * r, thesis_r2=pair.get("r2", math.nan),
                          rho=float(rho), p=float(p)))
+    return pd.DataFrame(rows)
+
+
+def chapter_4_ranges(m: pd.DataFrame) -> pd.DataFrame:
+    """The ranges the text of sections 4.3.1-4.3.5 derives from Table 4.1, computed from the parameter
+    matrix ``m`` (column ``value``) and, as a check of the reading, from the printed Table 4.1
+    (``printed_table_4_1``). ``quantity`` is the path of the thesis value in the reference item
+    ``hill_curve_checks_chapter_4`` (the report compares ``value`` with it)."""
+    from insectmodel.muscle.curves import ForceActivation, ForceLength, ForceVelocity, PassiveForce, SeriesElastic
+    from insectmodel.reference import table_4_1 as printed_table
+
+    def quantities(t: pd.DataFrame) -> dict[str, float]:
+        ok = lambda *ks: t[list(ks)].notna().all(axis=1)  # noqa: E731
+        out: dict[str, float] = {}
+        q = t[ok("k1", "k2")]
+        f12 = np.array([PassiveForce(r.k1, r.k2).force(1.2) for r in q.itertuples()])
+        f16 = np.array([PassiveForce(r.k1, r.k2).force(1.6) for r in q.itertuples()])
+        if f12.size:
+            out |= {"passive_force_mN_at_1_2_mm.range.0": f12.min(), "passive_force_mN_at_1_2_mm.range.1": f12.max(),
+                    "passive_force_mN_at_1_6_mm.range.0": f16.min(), "passive_force_mN_at_1_6_mm.range.1": f16.max(),
+                    "passive_fold_at_1_2_mm.value": f12.max() / f12.min(),
+                    "passive_fold_at_1_6_mm.value": f16.max() / f16.min()}
+        q = t[ok("k3", "Fmax")]
+        if len(q):
+            out["series_elastic_length_at_200_mN_mm.value"] = max(
+                SeriesElastic(r.k3).extension(r.Fmax) for r in q.itertuples())
+        q = t[ok("Fmax", "A", "B")]
+        if len(q):
+            half = [ForceActivation(r.Fmax, r.A, r.B).half_max_activation() for r in q.itertuples()]
+            f02 = [ForceActivation(r.Fmax, r.A, r.B).force(0.2) for r in q.itertuples()]
+            out |= {"half_max_activation.range.0": min(half), "half_max_activation.range.1": max(half),
+                    "force_at_activation_0_2_mN.range.0": min(f02), "force_at_activation_0_2_mN.range.1": max(f02)}
+        for name, col in (("k3_N_mm2", "k3"), ("A", "A"), ("B", "B"), ("Fmax_mN", "Fmax"), ("curv_hyp", "curv_hyp"),
+                          ("vmax_inf_mm_s", "vmax_inf")):
+            x = t[col].dropna().to_numpy(float)
+            if x.size:
+                out[f"{name}.range.0"], out[f"{name}.range.1"] = float(x.min()), float(x.max())
+                if name != "vmax_inf_mm_s":
+                    out[f"{name}.fold"] = float(np.abs(x).max() / np.abs(x).min())
+        q = t[ok("curv_hyp")]
+        if len(q):
+            fls = [ForceLength(r.curv_hyp) for r in q.itertuples()]
+            amp = np.array([f.amplitude(0.3) for f in fls])
+            peak = np.array([f.peak_length(0.3) for f in fls])
+            out |= {"force_length_fig_4_4a1.max_normalised_force.0": amp.min(),
+                    "force_length_fig_4_4a1.max_normalised_force.1": amp.max(),
+                    "force_length_fig_4_4a1.peak_length_mm.0": peak.max(),
+                    "force_length_fig_4_4a1.peak_length_mm.1": peak.min()}
+        x = t["vmax_inf"].dropna().to_numpy(float)
+        if x.size:
+            v1 = np.array([ForceVelocity(v, 1.0, -1.5).vmax(1.0) for v in x])  # v0, c_neg do not enter vmax
+            out |= {"vmax_at_activation_1_mm_s.range.0": v1.min(), "vmax_at_activation_1_mm_s.range.1": v1.max()}
+        return {k: float(v) for k, v in out.items()}
+
+    got, printed = quantities(m), quantities(printed_table())
+    return pd.DataFrame([dict(quantity=k, value=got.get(k, math.nan), printed_table_4_1=v)
+                         for k, v in printed.items()])
+
+
+def fig_3_12_r2(quality: Mapping[str, pd.DataFrame], example_animal: str) -> pd.DataFrame:
+    """R^2 of the per-level force-length fits of the example muscle (Fig 3.12a: 40 Hz, b: 80 Hz; thesis
+    0.83 / 0.91, section 3.3.4)."""
+    q = quality.get(example_animal)
+    rows = []
+    for panel, hz in (("a", 40), ("b", 80)):
+        r2 = math.nan
+        if q is not None:
+            hit = q[q["curve"] == f"{FORCE_LENGTH_LEVEL_PREFIX}{hz}Hz"]
+            if len(hit):
+                r2 = float(hit["r2"].iloc[0])
+        rows.append(dict(panel=panel, animal=example_animal, frequency_hz=hz, r2=r2))
     return pd.DataFrame(rows)
 
 

@@ -322,6 +322,13 @@ def compare_keyed(key: str, regenerated: pd.DataFrame, ref_item: dict[str, Any],
         raise ValueError(f"{key}: the regenerated table lacks column(s) {lacking}; columns are "
                          f"{list(regenerated.columns)}")
     fields = dict(spec.ref_fields)
+
+    def lookup(path: str) -> Any:  # "a.b.0": nested mappings and lists of the reference item
+        node: Any = ref_item
+        for part in path.split("."):
+            node = node[int(part)] if isinstance(node, list) else node[part]
+        return node
+
     cmp = Comparison(key, tol, columns=[spec.value_column])
     for _, row in regenerated.iterrows():
         field_name = fields.get(str(row[spec.key_column]))
@@ -330,7 +337,7 @@ def compare_keyed(key: str, regenerated: pd.DataFrame, ref_item: dict[str, Any],
             cmp.extra_rows.append(label)
             continue
         cmp.rows.append(label)
-        cmp.cells.append([compare_cell(row[spec.value_column], ref_item[field_name], tol)])
+        cmp.cells.append([compare_cell(row[spec.value_column], lookup(field_name), tol)])
     return cmp
 
 

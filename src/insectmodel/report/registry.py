@@ -35,6 +35,20 @@ STAGES = {
 }
 
 
+CHAPTER_4_RANGE_QUANTITIES = tuple(
+    f"{name}.{part}" for name, parts in (
+        ("passive_force_mN_at_1_2_mm", ("range.0", "range.1")), ("passive_force_mN_at_1_6_mm", ("range.0", "range.1")),
+        ("passive_fold_at_1_2_mm", ("value",)), ("passive_fold_at_1_6_mm", ("value",)),
+        ("series_elastic_length_at_200_mN_mm", ("value",)),
+        ("half_max_activation", ("range.0", "range.1")), ("force_at_activation_0_2_mN", ("range.0", "range.1")),
+        ("k3_N_mm2", ("range.0", "range.1", "fold")), ("A", ("range.0", "range.1", "fold")),
+        ("B", ("range.0", "range.1", "fold")), ("Fmax_mN", ("range.0", "range.1", "fold")),
+        ("curv_hyp", ("range.0", "range.1", "fold")), ("vmax_inf_mm_s", ("range.0", "range.1")),
+        ("force_length_fig_4_4a1", ("max_normalised_force.0", "max_normalised_force.1",
+                                    "peak_length_mm.0", "peak_length_mm.1")),
+        ("vmax_at_activation_1_mm_s", ("range.0", "range.1"))) for part in parts)
+
+
 @dataclass(frozen=True)
 class Keyed:
     """How a long regenerated table meets named published scalars (``compare="keyed"``): each row's
@@ -191,6 +205,18 @@ REGISTRY: tuple[Item, ...] = (
     Item("spearman_chapter_4", "result", 4, "", "Spearman rank correlations of all 45 parameter pairs",
          "4.2.2, 4.3.6", "fits", ("tables/spearman_chapter_4.tsv",), reference="spearman_chapter_4",
          compare="pairs", short_label="Spearman pairs"),
+    Item("chapter_4_ranges", "result", 4, "", "Ranges the text of 4.3.1-4.3.5 derives from Table 4.1",
+         "4.3.1-4.3.5", "fits", ("tables/chapter_4_ranges.tsv",), reference="hill_curve_checks_chapter_4",
+         compare="keyed", short_label="Chapter-4 ranges",
+         keyed=Keyed("quantity", "value", ("quantity",), tuple((q, q) for q in CHAPTER_4_RANGE_QUANTITIES))),
+    Item("weak_correlations_4_4_1", "result", 4, "", "Weak correlations of section 4.4.1 (R² of a linear fit)",
+         "4.4.1", "fits", ("tables/weak_correlations_4_4_1.tsv",), reference="weak_correlations_4_4_1",
+         compare="keyed", short_label="Weak correlations R²",
+         keyed=Keyed("pair", "r2", ("pair",), (("A-B", "pairs.0.r2"), ("B-c_neg", "pairs.1.r2"),
+                                               ("curv_hyp-c_neg", "pairs.2.r2")))),
+    Item("r2_fig_3_12", "result", 3, "", "R² of the example muscle's per-level force-length fits (Fig 3.12a/b)",
+         "3.3.4", "fits", ("tables/fig_3_12_r2.tsv",), reference="fig_3_12_r2", compare="keyed",
+         short_label="Fig 3.12 R²", keyed=Keyed("panel", "r2", ("panel",), (("a", "a"), ("b", "b")))),
     Item("spearman_alpha", "result", 4, "", "Spearman alpha derived from the nominal 0.05 over the 45 pairs (Sidak)",
          "4.2.2", "fits", ("tables/spearman_alpha.tsv",), reference="spearman_chapter_4", compare="keyed",
          short_label="Spearman alpha", keyed=Keyed("quantity", "value", ("quantity",), (("alpha", "alpha"),))),
