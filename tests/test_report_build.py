@@ -64,6 +64,14 @@ def test_index_highlights_the_one_table_4_1_cell_beyond_tolerance(built):
     assert "test bound" in page.text  # the stated tolerance
 
 
+def test_headline_gives_the_independent_agreement_count(built):
+    text = " ".join(parse(built["reports"] / "index.html").text.split())
+    # the fixture compares only Table 4.1, an input recovery: no independent agreement at all
+    assert "Independent agreement: 0 of 0 compared value(s)" in text
+    assert "input-recovery: 109 of 110 value(s) within tolerance in 1 table(s)" in text
+    assert "Agreement is input recovery" in text
+
+
 def test_figures_and_variants_are_copied_next_to_the_index(built):
     page = parse(built["reports"] / "index.html")
     assert "assets/fig_4_1.png" in page.imgs and "assets/fig_4_1_b.png" in page.imgs

@@ -180,3 +180,14 @@ def test_keyed_comparison_of_the_noise_tolerance_table(tmp_path):
     with pytest.raises(ValueError, match="tolerated_level"):
         pd.DataFrame(rows, columns=["condition", "noise", "level"]).to_csv(path, sep="\t", index=False)
         compare.compare_item(it.key, it.compare, path, it.reference, compare.Tolerance(0.5, 0.0), it.keyed)
+
+
+def test_every_compared_item_says_what_its_agreement_is_worth():
+    compared = [it for it in registry.REGISTRY if it.reference]
+    assert all(it.evidence in registry.EVIDENCE for it in registry.REGISTRY)
+    kinds = {it.key: it.evidence for it in compared}
+    assert kinds["table_2_1"] == "read-back"  # the model's body, printed from it
+    assert kinds["r2_summary_chapter_3"] == "calibration" and kinds["r2_fig_3_12"] == "calibration"
+    assert kinds["table_4_1"] == "input-recovery" and kinds["spearman_chapter_4"] == "input-recovery"
+    assert kinds["table_5_1"] == "independent"
+    assert set(registry.EVIDENCE_OF) <= {it.key for it in registry.REGISTRY}  # no stale keys

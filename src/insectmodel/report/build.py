@@ -211,6 +211,7 @@ def item_view(item: Item, results_dir: Path, assets_dir: Path, assets_rel: str, 
         "images": [f"{assets_rel}/{_copy(p, assets_dir)}" for p in images],
         "image_names": [p.name for p in images],
         "tables": [], "reference": None, "reference_source": ref_source, "reference_note": "",
+        "evidence": item.evidence, "evidence_text": registry.EVIDENCE[item.evidence],
     }
     if ref_df is not None:
         view["reference"] = reference_view(ref_df)
@@ -282,12 +283,25 @@ def build_index(results_dir: Path | str, raw_dir: Path | str, out_html: Path | s
         chapters.append({"number": ch, "title": title, "anchor": f"chapter-{ch}", "entries": views,
                          "n_present": sum(v["status"] == "present" for v in views)})
     comparisons = [t["comparison"] for v in all_views for t in v["tables"] if t["comparison"]]
+    by_evidence = {}
+    for v in all_views:
+        for t in v["tables"]:
+            c = t["comparison"]
+            if c:
+                e = by_evidence.setdefault(v["evidence"], {"evidence": v["evidence"], "items": 0, "cells": 0,
+                                                          "within": 0, "text": registry.EVIDENCE[v["evidence"]]})
+                e["items"] += 1
+                e["cells"] += c["n_compared"]
+                e["within"] += c["n_compared"] - c["n_beyond"]
     summary = {
         "n_items": len(all_views),
         "n_present": sum(v["status"] == "present" for v in all_views),
         "n_compared": len(comparisons),
         "n_cells": sum(c["n_compared"] for c in comparisons),
         "n_beyond": sum(c["n_beyond"] for c in comparisons),
+        "by_evidence": [by_evidence[k] for k in registry.EVIDENCE if k in by_evidence],
+        "n_independent_within": by_evidence.get("independent", {}).get("within", 0),
+        "n_independent": by_evidence.get("independent", {}).get("cells", 0),
     }
     validation_summary = results_dir / "validation" / "summary.tsv"
     context = {

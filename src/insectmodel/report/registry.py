@@ -35,6 +35,30 @@ STAGES = {
 }
 
 
+EVIDENCE: dict[str, str] = {
+    "independent": "independent evidence: nothing in the pipeline or the virtual lab was set from, tuned to or "
+                   "read back as this value",
+    "read-back": "read-back: the value is an input of the model and is printed from it",
+    "calibration": "calibration target: the virtual lab's noise or phenomena were sized to reproduce it",
+    "tuning": "tuning target: the model's parameters were tuned until it matched",
+    "input-recovery": "input recovery: the virtual lab's animals were generated from Table 4.1, so agreement shows "
+                      "that the thesis's procedures return their own inputs (a check of the method, not of the "
+                      "thesis's muscles)",
+    "derivation": "derivation: an arithmetic consequence of other printed numbers (checks the reading of the text)",
+}
+EVIDENCE_OF: dict[str, str] = {
+    # chapter 2: Table 2.1 is the model's body read back; Tables 2.6-2.12 were the stepping model's tuning target
+    "table_2_1": "read-back", "table_2_5": "read-back", "table_2_7": "read-back", "table_2_9": "read-back",
+    "table_2_11": "read-back", "table_2_4": "read-back",
+    **{f"table_2_{n}": "tuning" for n in (6, 8, 10, 12)},
+    # chapter 3: the R^2 are the virtual lab's calibration targets (docs/virtual-lab.md)
+    "r2_summary_chapter_3": "calibration", "r2_fig_3_12": "calibration",
+    # chapter 4: everything derived from the recovered Table 4.1 inherits it from the generator's input
+    "table_4_1": "input-recovery", "chapter_4_ranges": "input-recovery", "spearman_chapter_4": "input-recovery",
+    "weak_correlations_4_4_1": "input-recovery",
+    "spearman_alpha": "derivation",
+}
+
 CHAPTER_4_RANGE_QUANTITIES = tuple(
     f"{name}.{part}" for name, parts in (
         ("passive_force_mN_at_1_2_mm", ("range.0", "range.1")), ("passive_force_mN_at_1_6_mm", ("range.0", "range.1")),
@@ -78,6 +102,11 @@ class Item:
     reason: str | None = None  # why it is not (or cannot be) regenerated; shown when no output exists
     short_label: str = ""  # for results without a thesis number
     keyed: Keyed | None = None  # for compare="keyed"
+
+    @property
+    def evidence(self) -> str:
+        """What an agreement of this item with the thesis means (:data:`EVIDENCE`)."""
+        return EVIDENCE_OF.get(self.key, "independent")
 
     @property
     def short(self) -> str:
