@@ -7,7 +7,7 @@
 
 generator:
   name: insectmodel.virtual_lab
-  version: "1.2.0"
+  version: "1.2.1"
 
 # --- per-animal draws (uniform ranges), seeded per animal ------------------------------
 draws:

@@ -206,11 +206,11 @@ def test_force_velocity_branches_meet_and_hill_shape():
     assert -cl * p.v0 < v18 < 0 and fv.relative(v18, act) == pytest.approx(1.8)
     v_j, f_j, w = fv.lengthening_cap(p.v0, p.c_neg)
     assert -cl * p.v0 < v_j < v18 and fv.relative(v_j, act) == pytest.approx(f_j) and f_j == 2.25
-    h = 1e-7  # the saturating continuation joins with the hyperbola's slope (C1) and levels off at 2.5
+    h = 1e-7  # the saturating continuation joins with the hyperbola's slope (C1) and levels off at 3
     left = (fv.relative(v_j, act) - fv.relative(v_j - h, act)) / h
     right = (fv.relative(v_j + h, act) - fv.relative(v_j, act)) / h
     assert left == pytest.approx(right, rel=1e-4) and w > 0
-    assert fv.relative(-1e6, act) == pytest.approx(2.5, abs=1e-3) and fv.relative(-1e6, act) < 2.5
+    assert fv.relative(-1e6, act) == pytest.approx(3.0, abs=1e-3) and fv.relative(-1e6, act) < 3.0
     # classical Hill: at v = vmax/2 with c = 0.5: 0.5*1.5/(0.5+0.5) - 0.5 = 0.25
     assert fv.relative(vm / 2, act) == pytest.approx(0.25)
 
@@ -222,10 +222,10 @@ def test_force_velocity_inverse():
         v = np.concatenate([np.linspace(-20, 0, 11), np.linspace(0, fv.vmax(act), 11)])
         assert np.allclose(fv.velocity(fv.relative(v, act), act), v, atol=1e-9)
     assert fv.velocity(-p.c_neg + 0.01, 0.4) < 0
-    f = np.array([1.01, 1.2, 1.8, 2.25, 2.4, 2.499])  # every load below 2.5 x F_iso has a finite velocity
+    f = np.array([1.01, 1.2, 1.8, 2.25, 2.6, 2.999])  # every load below 3 x F_iso has a finite velocity
     assert np.isfinite(fv.velocity(f, 0.4)).all()
     assert np.allclose(fv.relative(fv.velocity(f, 0.4), 0.4), f)
-    assert fv.velocity(2.5, 0.4) == -np.inf
+    assert fv.velocity(3.0, 0.4) == -np.inf
     assert fv.velocity(-0.5, 0.4) == np.inf
 
 

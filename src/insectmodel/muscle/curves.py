@@ -65,13 +65,15 @@ FL_ACTIVATION_OFFSET: float = float(_FL["activation_offset"])  # eq 3.28
 VMAX_ACTIVATION_CONSTANT: float = float(_FV["vmax_activation_constant"])  # eq 3.35
 C_POS: float = float(item("table_4_1")["fixed"]["c_pos"]["value"])  # section 3.3.5
 LENGTHENING_HYPERBOLA_MAX: float = 2.25
-LENGTHENING_MAX_FACTOR: float = 2.5
+LENGTHENING_MAX_FACTOR: float = 3.0
 """Model choices, not thesis numbers (docs/errata.md "Eq 3.33 revisited").  Eq 3.33 read as Hill's
 continuation rises without bound towards its pole at v = c_neg v0; it is used as printed up to the factor
 2.25 (= 1.8 / 0.8: the thesis's largest counter-force over the 80 % fatigue floor of section 3.2.4, the
 largest F2/F1 an admitted lengthening release can have) and continued beyond by a second, saturating
-hyperbola that joins it with the same slope (C1) and levels off at 2.5 x F_iso (the muscle yields).
-Without the plateau an almost inactive muscle could not be stretched faster than -c_neg v0."""
+hyperbola that joins it with the same slope (C1) and levels off at 3.0 x F_iso (the muscle yields), above the
+~1.25 x force transient of the lever at a release on top of 2.25 (a plateau at 2.5 let D's 1.8 x release
+yield during that transient).  Without a plateau an almost inactive muscle could not be stretched faster
+than -c_neg v0."""
 
 _UN_TO_MN = 1e-3  # k1 is tabulated in uN
 _N_TO_MN = 1e3  # k3 is tabulated in N/mm^2
@@ -301,7 +303,7 @@ class ForceVelocity:
       ``fv = c_L (1 + c_L) / (v / v0 + c_L) - c_L``; 1 at v = 0, rising towards a pole at
       ``v = -c_L v0``.  It is used up to ``fv = LENGTHENING_HYPERBOLA_MAX`` (2.25 = 1.8 / 0.8) at
       ``v_j`` and continued by a saturating hyperbola with the same slope there, levelling off at
-      ``LENGTHENING_MAX_FACTOR`` (2.5; the muscle yields above), so the curve is finite, C1 and strictly
+      ``LENGTHENING_MAX_FACTOR`` (3.0; the muscle yields above), so the curve is finite, C1 and strictly
       monotone (:meth:`lengthening_cap`).
 
     The muscle force is ``F_A * fv`` (eqs 3.31/3.33 with the scaling bracketed, docs/errata.md
@@ -350,7 +352,7 @@ class ForceVelocity:
     @staticmethod
     def lengthening(v, v0, c_neg):
         """Lengthening branch eq 3.33 (v <= 0, mm/s): 1 at v = 0, Hill hyperbola with curvature -c_neg
-        and velocity scale v0 up to the factor 2.25, then the saturating C1 continuation to 2.5
+        and velocity scale v0 up to the factor 2.25, then the saturating C1 continuation to 3.0
         (class docstring, :meth:`lengthening_cap`)."""
         v = np.asarray(v, dtype=float)
         cl = -np.asarray(c_neg, dtype=float)
@@ -380,7 +382,7 @@ class ForceVelocity:
         """Inverse: shortening velocity (mm/s) at which the factor equals ``fv``.
 
         ``fv`` in (-c_pos, LENGTHENING_MAX_FACTOR); fv <= -c_pos gives +inf, fv >= the maximum -inf (the
-        muscle yields).  Every load below 2.5 x the isometric force has a finite velocity.
+        muscle yields).  Every load below 3 x the isometric force has a finite velocity.
         """
         f = np.asarray(fv, dtype=float)
         vm = np.asarray(self.vmax(act), dtype=float)
