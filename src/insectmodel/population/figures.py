@@ -95,9 +95,17 @@ def fig_3_6(animal, pts, p, inter, path):
     x = q["se_step_mm"].to_numpy(float)
     y = np.sqrt(q["f1_mN"].to_numpy(float)) - np.sqrt(q["f2_mN"].to_numpy(float))
     fig, ax = plt.subplots(figsize=(5, 3.6))
-    for (lev, g), mk in zip(q.groupby("activation"), "sDo^v"):
+    # eqs 3.7/3.9 use the shortening releases only (docs/errata.md "Section 3.3.2"); the lengthening ones
+    # are drawn apart, not on the fit
+    short = q["f2_mN"] < q["f1_mN"]
+    for (lev, g), mk in zip(q[short].groupby("activation"), "sDo^v"):
         ax.plot(g["se_step_mm"], np.sqrt(g["f1_mN"]) - np.sqrt(g["f2_mN"]), mk, mfc="none",
                 label=f"{lev * FULL_ACTIVATION_FREQUENCY_HZ:g} Hz")
+    g = q[~short]
+    if len(g):
+        ax.plot(g["se_step_mm"], np.sqrt(g["f1_mN"]) - np.sqrt(g["f2_mN"]), "x", color="0.6",
+                label="lengthening releases (not in eqs 3.7/3.9)")
+    x = x[short.to_numpy()]
     k3l = inter.get("k3_linear")
     if k3l is not None and math.isfinite(k3l):
         xx = np.linspace(min(0, np.nanmin(x)), np.nanmax(x), 10)
@@ -199,6 +207,7 @@ def fig_3_12(animal, pts, p, path):
     ax = axes[0][-1]
     if math.isfinite(cv) and math.isfinite(Fmax):
         ax.plot(L, Fmax * ForceLength(cv).relative(L, 1.0), "k-")
+    ax.set_ylim(bottom=0)  # the force axis starts at 0 (issue 13: it started at 100 mN)
     ax.set_title("predicted, activation 1 (mN)", fontsize=9)
     ax.set_xlabel("muscle length (mm)")
     ax.set_ylabel("force (mN)")

@@ -152,7 +152,7 @@ def fig_5_3(act: pd.DataFrame, path) -> None:
         axes[1].plot(g["frequency_hz"], g["scaling"], "o-", lw=1, ms=4, label=animal)
     axes[0].set_ylabel("time constant tau (ms)  [filter = exp(-dt / tau)]")
     axes[1].set_ylabel("scaling")
-    for ax, t in zip(axes, ("a) filter", "b) scaling")):
+    for ax, t in zip(axes, ("a) time constant (thesis: filter)", "b) scaling")):
         ax.set_xlabel("stimulation frequency (Hz)")
         ax.set_title(t)
     axes[1].legend(fontsize=7, ncol=2)
@@ -186,7 +186,7 @@ def fig_5_4(act: pd.DataFrame, par: pd.DataFrame, path) -> None:
         ax.set_xticks(x, animals)
         ax.set_xlabel("muscle")
         ax.set_ylabel("time constant tau (ms)" if q == "tau" else "scaling")
-        ax.set_title("a) filter" if qi == 0 else "b) scaling")
+        ax.set_title("a) time constant (thesis: filter)" if qi == 0 else "b) scaling")
     axes[0].legend(fontsize=7)
     _layout(fig, top=0.92, bottom=0.13, left=0.07)
     _save(fig, path)
