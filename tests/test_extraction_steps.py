@@ -203,3 +203,22 @@ def test_quick_release_se_step_matches_the_generator_spring_on_clean_data(ideal_
     # the 40 Hz 2/3 step (~4 um) is left out: the CE moves about as much during the oscillation
     small = ((q.frequency_hz == 40) & (q.counter_force_rel > 0.6)).to_numpy()
     assert len(ratio) == 9 and np.all(np.abs(ratio[~small] - 1) < 0.12), ratio
+
+
+def test_fatigue_compares_release_forces_with_the_trains_at_the_same_time(animal_F):
+    """Issue 13: the force before a release (read ~0.7 s into the train) is compared with the isometric
+    trains' force at that time after onset, not with their full-train peak."""
+    ex = extract_animal(animal_F, S)
+    f = ex.fatigue
+    at = f[f.measure == "isometric force at the release time"]
+    before = f[f.measure == "isometric force before the release"]
+    assert len(at) and len(before)
+    assert set(before.frequency_hz) <= set(at.frequency_hz)
+    # each group has its own maximum: a release force is never divided by a peak
+    for freq, g in f.groupby("frequency_hz"):
+        same = g[g.measure.isin(["isometric force at the release time", "isometric force before the release"])]
+        if len(same):
+            assert same.fraction_of_max.max() == pytest.approx(1.0)
+        peaks = g[~g.index.isin(same.index)]
+        if len(peaks):
+            assert peaks.fraction_of_max.max() == pytest.approx(1.0)

@@ -22,6 +22,8 @@ from insectmodel.fitting.points import normalise_points
 from insectmodel.muscle.curves import activation_from_frequency
 from insectmodel.rawdata import Animal, RawDataError, read_animal
 
+MEASURE_BEFORE_RELEASE = "isometric force before the release"
+MEASURE_AT_RELEASE_TIME = "isometric force at the release time"
 FATIGUE_COLUMNS = ("frequency_hz", "trial_id", "order", "protocol", "measure", "force_mN", "fraction_of_max", "ok")
 
 
@@ -108,6 +110,28 @@ def extract_animal(folder: Path | str, settings: ExtractionSettings | None = Non
 
     # isometric twitch / trains at rest length -> force-activation ---------------------------
     iso_rows = []
+    # the fatigue criterion compares like with like (issue 13): the isometric force just before a quick
+    # release (read at the release time, e.g. 0.7 s into a train) with the isometric trains' force at the same
+    # time after onset, not with their full-train peak (at 40 Hz the force 0.7 s in is ~80 % of the peak of a
+    # fresh muscle); release time after onset per frequency, from the trial sheet
+    qr_rows = trials[trials.protocol == "quick_release"]
+    release_offset = {}
+    for freq, g in qr_rows.groupby("stim_frequency_hz"):
+        d = (g["release_time_s"].astype(float) - g["stim_onset_s"].astype(float)).dropna()
+        if len(d):
+            release_offset[float(freq)] = float(d.median())
+
+    def force_at_release_time(row, tr, onset, pk):
+        off = release_offset.get(_f(row.stim_frequency_hz))
+        if off is None or not math.isfinite(onset):
+            return None
+        t1 = onset + off
+        m = (tr.time_s >= t1 - s.quick_release.f1_instant_s) & (tr.time_s < t1)
+        if not m.any():
+            return None
+        return dict(frequency_hz=_f(row.stim_frequency_hz), trial_id=row.trial_id, order=row.order,
+                    protocol=row.protocol, measure=MEASURE_AT_RELEASE_TIME,
+                    force_mN=float(np.asarray(tr.force_mN)[m].mean()) - pk["baseline_mN"])
     for _, row in trials[trials.protocol.isin(["isometric_twitch", "isometric_train"])].iterrows():
         if row.trial_id in skip:
             continue
@@ -129,6 +153,8 @@ def extract_animal(folder: Path | str, settings: ExtractionSettings | None = Non
                          passive_mN=pk["baseline_mN"], used=1, note=note))
         iso_rows.append(dict(frequency_hz=freq, trial_id=row.trial_id, order=row.order, protocol=row.protocol,
                              measure="isometric peak", force_mN=pk["active_mN"]))
+        if row.stim_kind != "single_pulse" and (at := force_at_release_time(row, tr, onset, pk)):
+            iso_rows.append(at)
         if keep_traces:
             marks["isometric"].append(dict(trial=row.trial_id, trace=tr, onset=onset, peak=pk, frequency_hz=freq))
 
@@ -151,6 +177,8 @@ def extract_animal(folder: Path | str, settings: ExtractionSettings | None = Non
         if abs(_f(row.length_offset_mm)) < 1e-9:
             iso_rows.append(dict(frequency_hz=freq, trial_id=row.trial_id, order=row.order, protocol=row.protocol,
                                  measure="isometric peak at rest length", force_mN=pk["active_mN"]))
+            if (at := force_at_release_time(row, tr, onset, pk)):
+                iso_rows.append(at)
         if keep_traces:
             marks["force_length"].append(dict(trial=row.trial_id, trace=tr, onset=onset, peak=pk, frequency_hz=freq,
                                               offset=_f(row.length_offset_mm)))
@@ -221,14 +249,16 @@ def extract_animal(folder: Path | str, settings: ExtractionSettings | None = Non
                          velocity_se_mm_s=res["velocity_se_mm_s"], counter_force_rel=rel, used=used,
                          note="; ".join(notes) or f"slow phase from {res['settle_dt_s'] * 1e3:.1f} ms after the release"))
         iso_rows.append(dict(frequency_hz=freq, trial_id=tid, order=row.order, protocol=row.protocol,
-                             measure="isometric force before the release", force_mN=res["F1_mN"] - pre_base))
+                             measure=MEASURE_BEFORE_RELEASE, force_mN=res["F1_mN"] - pre_base))
         if keep_traces:
             marks["quick_release"].append(dict(trial=tid, trace=tr, res=res, rel=rel, frequency_hz=freq, used=used))
 
     # fatigue --------------------------------------------------------------------------------
     fat = pd.DataFrame(iso_rows, columns=[c for c in FATIGUE_COLUMNS if c not in ("fraction_of_max", "ok")])
     if len(fat):
-        key = fat["frequency_hz"].fillna(-1.0)
+        # peaks are compared with peaks, forces at the release time with forces at the release time
+        same_time = fat["measure"].isin([MEASURE_BEFORE_RELEASE, MEASURE_AT_RELEASE_TIME])
+        key = [fat["frequency_hz"].fillna(-1.0), same_time]
         fat["fraction_of_max"] = fat["force_mN"] / fat.groupby(key)["force_mN"].transform("max")
         fat["ok"] = fat["fraction_of_max"] >= s.fatigue_min_fraction
     else:
