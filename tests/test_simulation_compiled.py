@@ -59,25 +59,79 @@ def test_compiled_engine_reports_non_convergence_like_the_reference():
 
 @pytest.mark.parametrize("lengthening", [False, True])
 def test_branch_balance_inverts_the_force_velocity_formulas(lengthening):
-    """hyperbola_balance_velocity (the simulators' closed-form inverse of eq 5.6) solves
-    P fv(v) - d v = T with fv = fv_shortening / fv_lengthening: a change of one without the other fails here."""
+    """hyperbola_balance_velocity (and, beyond v_j, fv_lengthening_saturated_balance: the simulators'
+    closed-form inverse of eq 5.6) solves P fv(v) - d v = T with fv = fv_shortening / fv_lengthening:
+    a change of one without the other fails here.  Lengthening loads up to 2.9 x P reach both parts of
+    eq 3.33 (Hill's continuation and its saturating continuation)."""
+    from insectmodel.muscle import curves
+
     rng = np.random.default_rng(5)
     P = rng.uniform(1.0, 200.0, 200)
     d = rng.uniform(0.01, 0.2, 200)
+    parts = set()
     for an in "ABCDEFGHIJ":
         h = HillParameters.from_table_4_1(an)
         if lengthening:
-            T = P * rng.uniform(1.01, 1.6, 200)
+            T = P * rng.uniform(1.01, 2.9, 200)
             c, w = formulas.fv_lengthening_hyperbola(h.v0, h.c_neg)
-            fv = lambda v: formulas.fv_lengthening(v, h.v0, h.c_neg)  # noqa: E731
+            v_j, f_j, w_j = curves.ForceVelocity.lengthening_cap(h.v0, h.c_neg)
+            fm = curves.LENGTHENING_MAX_FACTOR
+            fv = lambda v: formulas.fv_lengthening(v, h.v0, h.c_neg, v_j, f_j, w_j, fm)  # noqa: E731
+            v = formulas.hyperbola_balance_velocity(P, T, c, c * w, d)
+            v_sat, fv_sat, dfv_sat = formulas.fv_lengthening_saturated_balance(P, T, d, v_j, f_j, w_j, fm)
+            sat = v < v_j
+            parts |= {"hyperbola"} if (~sat).any() else set()
+            parts |= {"saturating"} if sat.any() else set()
+            v = np.where(sat, v_sat, v)
+            # the factor and slope it returns are those of the forward formula
+            np.testing.assert_allclose(fv_sat[sat], fv(v[sat]), rtol=1e-12)
+            hh = 1e-6 * np.abs(v[sat])
+            np.testing.assert_allclose(dfv_sat[sat], (fv(v[sat] + hh) - fv(v[sat] - hh)) / (2 * hh), rtol=1e-5)
         else:
             T = P * rng.uniform(-0.3, 0.99, 200)
             w = formulas.vmax_of_activation(rng.uniform(0.05, 1.0, 200), h.vmax_inf, 0.3)
             c = h.c_pos
             fv = lambda v: formulas.fv_shortening(v, w, h.c_pos)  # noqa: E731
-        v = formulas.hyperbola_balance_velocity(P, T, c, c * w, d, lengthening)
+            v = formulas.hyperbola_balance_velocity(P, T, c, c * w, d)
         assert np.all(v < 0) if lengthening else np.all(v > 0)
         np.testing.assert_allclose(P * fv(v) - d * v, T, rtol=1e-9, atol=1e-9)
+    if lengthening:
+        assert parts == {"hyperbola", "saturating"}
+
+
+def test_compiled_stage_velocity_equals_stage_model_on_every_lengthening_part():
+    """The compiled stage kernel and StageModel.velocity (the numpy reference) agree to 1e-9 on stretched,
+    weakly activated muscles: shortening, the hyperbolic part of eq 3.33, its saturating continuation
+    beyond v_j and pure damping are all reached."""
+    from insectmodel.muscle import curves as mc
+    from insectmodel.simulation import kernels
+    from insectmodel.simulation.model import Curves, Damping, StageModel
+
+    damp = Damping(0.05, 0.2)
+    p = ModelParams.stack([ModelParams.from_hill(HillParameters.from_table_4_1(a)) for a in "ABCDEFGHIJ"])
+    c = Curves(p)
+    rng = np.random.default_rng(11)
+    seen = set()
+    for _ in range(40):
+        L = rng.uniform(1.25, 1.45, 10)
+        act = rng.choice([0.0, 0.12, 0.2, 0.3, 0.5], 10) * rng.uniform(0.9, 1.1, 10)
+        sm = StageModel(c, damp, act, np.full(10, 1.41), np.full(10, np.inf))
+        with np.errstate(all="ignore"):
+            v, dv = sm.velocity(L)
+        for e in range(10):
+            vk, dvk = kernels.stage_velocity(
+                L[e], sm.freq[e], sm.amp[e], sm.cw_s[e], sm.c1w_s[e], p.Fmax[e], sm.k1[e], p.k2[e], sm.ks[e],
+                p.c_pos[e], sm.c_l[e], sm.cw_l[e], sm.c1w_l[e], sm.v_j[e], sm.f_j[e], sm.w_j[e], sm.f_max,
+                1.41, np.inf, sm.ds, sm.dl, sm.L0)
+            assert vk == pytest.approx(v[e], rel=1e-9, abs=1e-12)
+            assert dvk == pytest.approx(dv[e], rel=1e-9, abs=1e-12)
+            P = p.Fmax[e] * c.force_length(act, L)[e]
+            fvv = (c.se_force(1.41 - L)[e] - c.passive(L)[e] + sm.dl * v[e]) / P if P > 0 else np.nan
+            seen |= {"shortening"} if v[e] > 0 else set()
+            seen |= {"hyperbola"} if 1 < fvv < mc.LENGTHENING_HYPERBOLA_MAX else set()
+            seen |= {"saturating"} if mc.LENGTHENING_HYPERBOLA_MAX < fvv < mc.LENGTHENING_MAX_FACTOR else set()
+            seen |= {"damping"} if P == 0 and v[e] < 0 else set()
+    assert seen == {"shortening", "hyperbola", "saturating", "damping"}
 
 
 def test_kernels_cache_key_contains_the_formulas_source_hash():

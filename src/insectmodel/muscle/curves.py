@@ -64,6 +64,16 @@ FL_FREQ_OFFSET: float = float(_FL["freq_offset"])  # eq 3.28
 FL_ACTIVATION_OFFSET: float = float(_FL["activation_offset"])  # eq 3.28
 VMAX_ACTIVATION_CONSTANT: float = float(_FV["vmax_activation_constant"])  # eq 3.35
 C_POS: float = float(item("table_4_1")["fixed"]["c_pos"]["value"])  # section 3.3.5
+LENGTHENING_HYPERBOLA_MAX: float = 2.25
+LENGTHENING_MAX_FACTOR: float = 3.0
+"""Model choices, not thesis numbers (docs/errata.md "Eq 3.33 revisited").  Eq 3.33 read as Hill's
+continuation rises without bound towards its pole at v = c_neg v0; it is used as printed up to the factor
+2.25 (= 1.8 / 0.8: the thesis's largest counter-force over the 80 % fatigue floor of section 3.2.4, the
+largest F2/F1 an admitted lengthening release can have) and continued beyond by a second, saturating
+hyperbola that joins it with the same slope (C1) and levels off at 3.0 x F_iso (the muscle yields), above the
+~1.25 x force transient of the lever at a release on top of 2.25 (a plateau at 2.5 let D's 1.8 x release
+yield during that transient).  Without a plateau an almost inactive muscle could not be stretched faster
+than -c_neg v0."""
 
 _UN_TO_MN = 1e-3  # k1 is tabulated in uN
 _N_TO_MN = 1e3  # k3 is tabulated in N/mm^2
@@ -279,9 +289,15 @@ class ForceVelocity:
       ``fv = c_pos (1 + c_pos) / (v / vmax + c_pos) - c_pos`` (0 at v = vmax);
     * ``vmax(act) = vmax_inf * (1 - exp(-act / 0.3))`` (eq 3.35 as the text's numbers require,
       see docs/errata.md "Eq 3.35");
-    * lengthening (v < 0), eq 3.33 normalised so that both branches meet at v = 0 with value 1:
-      ``fv = c_neg (1 + c_neg) / (v / v0 + c_neg) - c_neg``, rising from 1 to ``-c_neg`` for fast
-      lengthening (c_neg < -1 required; docs/errata.md "Eq 3.33").
+    * lengthening (v < 0), eq 3.33 in the only reading under which Table 4.1's v0 and c_neg hold both
+      lengthening counter-forces of section 3.2.4 (1.2 and 1.8 x F_iso; docs/errata.md "Eq 3.33
+      revisited", :mod:`insectmodel.muscle.lengthening_readings`): Hill's hyperbola continued into
+      lengthening with curvature ``c_L = -c_neg`` (> 0) and velocity scale ``v0``,
+      ``fv = c_L (1 + c_L) / (v / v0 + c_L) - c_L``; 1 at v = 0, rising towards a pole at
+      ``v = -c_L v0``.  It is used up to ``fv = LENGTHENING_HYPERBOLA_MAX`` (2.25 = 1.8 / 0.8) at
+      ``v_j`` and continued by a saturating hyperbola with the same slope there, levelling off at
+      ``LENGTHENING_MAX_FACTOR`` (3.0; the muscle yields above), so the curve is finite, C1 and strictly
+      monotone (:meth:`lengthening_cap`).
 
     The muscle force is ``F_A * fv`` (eqs 3.31/3.33 with the scaling bracketed, docs/errata.md
     "Eqs 3.31 and 3.34"), or ``fl(act, L) * fv`` in the simulation's eq 5.6.
@@ -293,9 +309,9 @@ class ForceVelocity:
     c_pos: float = C_POS
 
     def __post_init__(self):
-        if not self.c_neg < -1.0:
-            raise ValueError(f"ForceVelocity: c_neg must be < -1 for a lengthening curve that rises and "
-                             f"saturates (eq 3.33), got {self.c_neg!r}")
+        if not self.c_neg < 0.0:
+            raise ValueError(f"ForceVelocity: c_neg must be < 0 (lengthening curvature -c_neg > 0, eq 3.33), "
+                             f"got {self.c_neg!r}")
         if not (self.v0 > 0 and self.vmax_inf > 0 and self.c_pos > 0):
             raise ValueError(f"ForceVelocity: vmax_inf, v0 and c_pos must be positive, got "
                              f"vmax_inf={self.vmax_inf!r}, v0={self.v0!r}, c_pos={self.c_pos!r}")
@@ -313,10 +329,25 @@ class ForceVelocity:
         return _out(_f.fv_shortening(v, vmax, c_pos))  # eq 3.30
 
     @staticmethod
+    def lengthening_cap(v0, c_neg):
+        """(v_j mm/s, f_j, w mm/s) of the lengthening branch's saturating continuation: eq 3.33 (Hill's
+        continuation) reaches f_j = :data:`LENGTHENING_HYPERBOLA_MAX` at v_j; for v < v_j
+        ``fv = F_M - (F_M - f_j) w / (w + v_j - v)`` (F_M = :data:`LENGTHENING_MAX_FACTOR`), whose slope at
+        v_j equals the hyperbola's (:func:`insectmodel.muscle.formulas.fv_lengthening_cap`)."""
+        f_j = LENGTHENING_HYPERBOLA_MAX
+        v_j, w = _f.fv_lengthening_cap(np.asarray(v0, dtype=float), np.asarray(c_neg, dtype=float), f_j,
+                                       LENGTHENING_MAX_FACTOR)
+        return v_j, f_j + 0.0 * v_j, w
+
+    @staticmethod
     def lengthening(v, v0, c_neg):
-        """Lengthening hyperbola eq 3.33 normalised to 1 at v = 0 (v <= 0, mm/s); -> -c_neg for v -> -inf."""
+        """Lengthening branch eq 3.33 (v <= 0, mm/s): 1 at v = 0, Hill hyperbola with curvature -c_neg
+        and velocity scale v0 up to the factor 2.25, then the saturating C1 continuation to 3.0
+        (class docstring, :meth:`lengthening_cap`, :func:`insectmodel.muscle.formulas.fv_lengthening`)."""
         v = np.asarray(v, dtype=float)
-        return _out(_f.fv_lengthening(v, v0, c_neg))  # eq 3.33 (bracket, see errata)
+        v_j, f_j, w = ForceVelocity.lengthening_cap(v0, c_neg)
+        return _out(_f.fv_lengthening(v, v0, np.asarray(c_neg, dtype=float), v_j, f_j, w,
+                                      LENGTHENING_MAX_FACTOR))  # eq 3.33 (errata "Eq 3.33 revisited")
 
     def relative(self, v, act):
         """Force-velocity factor at shortening velocity ``v`` (mm/s) and activation ``act``."""
@@ -324,30 +355,30 @@ class ForceVelocity:
             if v >= 0.0:
                 vm = max(float(_f.vmax_of_activation(act, self.vmax_inf, VMAX_ACTIVATION_CONSTANT)), 1e-300)  # eq 3.35
                 return float(_f.fv_shortening(v, vm, self.c_pos))  # eq 3.30
-            return float(_f.fv_lengthening(v, self.v0, self.c_neg))  # eq 3.33
+            return float(self.lengthening(v, self.v0, self.c_neg))  # eq 3.33
         v = np.asarray(v, dtype=float)
         vm = np.maximum(np.asarray(self.vmax(act), dtype=float), 1e-300)
         vs = np.maximum(v, 0.0)
         vl = np.minimum(v, 0.0)
         short = _f.fv_shortening(vs, vm, self.c_pos)  # eq 3.30
-        length = _f.fv_lengthening(vl, self.v0, self.c_neg)  # eq 3.33
+        length = self.lengthening(vl, self.v0, self.c_neg)  # eq 3.33
         return _out(np.where(v >= 0.0, short, length))
 
     def velocity(self, fv, act):
         """Inverse: shortening velocity (mm/s) at which the factor equals ``fv``.
 
-        ``fv`` in (-c_pos, -c_neg); fv <= -c_pos gives +inf, fv >= -c_neg gives -inf (the muscle
-        cannot hold such a load).
+        ``fv`` in (-c_pos, LENGTHENING_MAX_FACTOR); fv <= -c_pos gives +inf, fv >= the maximum -inf (the
+        muscle yields).  Every load below 3 x the isometric force has a finite velocity.
         """
         f = np.asarray(fv, dtype=float)
         vm = np.asarray(self.vmax(act), dtype=float)
+        v_j, f_j, w = self.lengthening_cap(self.v0, self.c_neg)
         with np.errstate(divide="ignore", invalid="ignore"):
             u_short = self.c_pos * (1.0 + self.c_pos) / (f + self.c_pos) - self.c_pos  # eq 3.30 solved for v/vmax
-            c, w = _f.fv_lengthening_hyperbola(self.v0, self.c_neg)
-            u_long = c * (1.0 + c) / (f + c) - c  # eq 3.33 solved for v/w
-            v = np.where(f <= 1.0, u_short * vm, u_long * w)
+            v_long = _f.fv_lengthening_velocity(f, self.v0, np.asarray(self.c_neg, dtype=float), v_j, f_j, w,
+                                                LENGTHENING_MAX_FACTOR)  # eq 3.33 solved for v
+            v = np.where(f <= 1.0, u_short * vm, v_long)
         v = np.where(f <= -self.c_pos, np.inf, v)
-        v = np.where(f >= -self.c_neg, -np.inf, v)
         return _out(v)
 
 

@@ -186,7 +186,7 @@ class Simulator:
         failed, step = kernels.integrate(
             np.ascontiguousarray(t, float), f_stage, f_end, np.ascontiguousarray(L, float), Lce,
             arr(p.Fmax), arr(sm.k1), arr(p.k2), arr(sm.ks), arr(p.c_pos), arr(sm.c_l), arr(sm.cw_l), arr(sm.c1w_l),
-            arr(self.rest), arr(self.lse_counter), float(sm.ds), float(sm.dl), float(sm.L0),
+            arr(sm.v_j), arr(sm.f_j), arr(sm.w_j), float(sm.f_max), arr(self.rest), arr(self.lse_counter), float(sm.ds), float(sm.dl), float(sm.L0),
             float(GAMMA_SDIRK), MAX_NEWTON, BISECT_AFTER, NEWTON_TOL_MM)
         if failed:
             raise FloatingPointError(f"implicit stage did not converge in {MAX_NEWTON} Newton iterations "

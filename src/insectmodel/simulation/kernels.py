@@ -21,8 +21,8 @@ def _build(tag):
     # the kernels call each other through the module globals below (a closure over a compiled
     # function would defeat numba's disk cache); ``tag`` is their only closure variable
     @njit(cache=True, error_model="numpy")
-    def stage_velocity_(L, freq, amp, cw_s, c1w_s, Fmax, k1, k2, ks, c_pos, c_l, cw_l, c1w_l, rest, lse_c,
-                       ds, dl, L0):
+    def stage_velocity_(L, freq, amp, cw_s, c1w_s, Fmax, k1, k2, ks, c_pos, c_l, cw_l, c1w_l, v_j, f_j, w_j,
+                        f_max, rest, lse_c, ds, dl, L0):
         """Scalar twin of :meth:`StageModel.velocity`: CE shortening velocity and dv/dL."""
         tag  # noqa: B018  (formulas hash: part of numba's cache key)
         fl = _j.fl_shape(L, freq, amp, L0)  # eq 3.29
@@ -39,16 +39,21 @@ def _build(tag):
             c, cw, c1w, dd = c_l, cw_l, c1w_l, dl
         else:
             c, cw, c1w, dd = c_pos, cw_s, c1w_s, ds
-        v = _j.hyperbola_balance_velocity(P, T, c, cw, dd, lengthening)  # eq 5.6 on the branch
+        v = _j.hyperbola_balance_velocity(P, T, c, cw, dd)  # eq 5.6 on the hyperbolic part of the branch
+        if lengthening and v < v_j:  # beyond v_j: the saturating continuation of eq 3.33
+            v_s, fv_s, dfv_s = _j.fv_lengthening_saturated_balance(P, T, dd, v_j, f_j, w_j, f_max)
+            dF_dv_s = P * dfv_s - dd
+            dF_dL_s = Fmax * fl_L * fv_s + k2 * pf
+            return v_s, (kse + dF_dL_s) / -dF_dv_s  # (v_s is a float; v below a 0-d array)
         den = v + cw
         tq = c1w / den
         dF_dv = -P * tq / den - dd
         dF_dL = Fmax * fl_L * (tq - c) + k2 * pf
-        return v, (kse + dF_dL) / -dF_dv
+        return v[()], (kse + dF_dL) / -dF_dv
 
     @njit(cache=True, error_model="numpy")
-    def solve_stage_(base, hg, Y, F, row, Fmax, k1, k2, ks, c_pos, c_l, cw_l, c1w_l, rest, lse_c, ds, dl, L0,
-                    lo, hi, max_newton, bisect_after, tol):
+    def solve_stage_(base, hg, Y, F, row, Fmax, k1, k2, ks, c_pos, c_l, cw_l, c1w_l, v_j, f_j, w_j, f_max, rest,
+                     lse_c, ds, dl, L0, lo, hi, max_newton, bisect_after, tol):
         """Solve ``Y = base - hg v(Y)`` for every element in place (Newton, bracket, bisection);
         returns the last largest update (< tol: converged)."""
         tag  # noqa: B018
@@ -62,8 +67,8 @@ def _build(tag):
             for e in range(n):
                 y = Y[e]
                 v, dv = stage_velocity(y, F[0, row, e], F[1, row, e], F[2, row, e], F[3, row, e], Fmax[e], k1[e],
-                                       k2[e], ks[e], c_pos[e], c_l[e], cw_l[e], c1w_l[e], rest[e], lse_c[e],
-                                       ds, dl, L0)
+                                       k2[e], ks[e], c_pos[e], c_l[e], cw_l[e], c1w_l[e], v_j[e], f_j[e], w_j[e],
+                                       f_max, rest[e], lse_c[e], ds, dl, L0)
                 G = y - base[e] + hg * v
                 if G < 0:
                     lo[e] = y
@@ -85,8 +90,8 @@ def _build(tag):
         return step
 
     @njit(cache=True, error_model="numpy")
-    def integrate_(t, F_stage, F_end, L, Lce, Fmax, k1, k2, ks, c_pos, c_l, cw_l, c1w_l, rest, lse_c, ds, dl, L0,
-                  gamma, max_newton, bisect_after, tol):
+    def integrate_(t, F_stage, F_end, L, Lce, Fmax, k1, k2, ks, c_pos, c_l, cw_l, c1w_l, v_j, f_j, w_j, f_max, rest,
+                   lse_c, ds, dl, L0, gamma, max_newton, bisect_after, tol):
         """SDIRK2 over the grid ``t`` from CE lengths ``L`` (modified); writes ``Lce[:, i]``.
         Returns (0, 0.0) or (failed step index + 1, its largest Newton update)."""
         tag  # noqa: B018
@@ -103,16 +108,16 @@ def _build(tag):
             for e in range(n):
                 base[e] = L[e]
                 Y[e] = L[e] - hg * v[e]
-            s = solve_stage(base, hg, Y, F_stage, i, Fmax, k1, k2, ks, c_pos, c_l, cw_l, c1w_l, rest, lse_c,
-                            ds, dl, L0, lo, hi, max_newton, bisect_after, tol)
+            s = solve_stage(base, hg, Y, F_stage, i, Fmax, k1, k2, ks, c_pos, c_l, cw_l, c1w_l, v_j, f_j, w_j,
+                            f_max, rest, lse_c, ds, dl, L0, lo, hi, max_newton, bisect_after, tol)
             if not s < tol:
                 return i + 1, s
             for e in range(n):
                 v1[e] = (base[e] - Y[e]) / hg
                 base[e] = L[e] - (1.0 - gamma) * h * v1[e]
                 Y[e] = Y[e] - (1.0 - gamma) * h * v1[e]
-            s = solve_stage(base, hg, Y, F_end, i + 1, Fmax, k1, k2, ks, c_pos, c_l, cw_l, c1w_l, rest, lse_c,
-                            ds, dl, L0, lo, hi, max_newton, bisect_after, tol)
+            s = solve_stage(base, hg, Y, F_end, i + 1, Fmax, k1, k2, ks, c_pos, c_l, cw_l, c1w_l, v_j, f_j, w_j,
+                            f_max, rest, lse_c, ds, dl, L0, lo, hi, max_newton, bisect_after, tol)
             if not s < tol:
                 return i + 1, s
             for e in range(n):

@@ -332,7 +332,7 @@ def _simulate_compiled(muscle: VirtualMuscle, lever: LeverSettings, t: np.ndarra
     FRS, AMS = (np.ascontiguousarray(a) for a in muscle.fl_parameters(AS))
     VMF = np.ascontiguousarray(muscle.vmax(AF))
     VMS = np.ascontiguousarray(muscle.vmax(AS))
-    from insectmodel.muscle.curves import FL_ZERO_LENGTH_MM, _UN_TO_MN
+    from insectmodel.muscle.curves import FL_ZERO_LENGTH_MM, LENGTHENING_MAX_FACTOR, _UN_TO_MN
 
     out_x = np.empty((nl, nt))
     out_f = np.empty((nl, nt))
@@ -343,12 +343,16 @@ def _simulate_compiled(muscle: VirtualMuscle, lever: LeverSettings, t: np.ndarra
     OM, C1, C2, CB = _bdf2_coefficients(t)
     gb = np.ascontiguousarray(muscle.g_branch, float)
     tb = np.ascontiguousarray(muscle.tau_branch, float)
+    # the lengthening branch's continuation constants, computed as the numpy path computes them
+    v_j, f_j, w_j = (float(x) for x in c.velocity.lengthening_cap(c.velocity.v0, c.velocity.c_neg))
+    f_max = float(LENGTHENING_MAX_FACTOR)
     for j, ln in enumerate(lanes):
         q = np.ascontiguousarray(s.q[j], float).copy()
         *end, unc = kernels.lane(
             t, float(muscle.rest), float(c.series.k_mN_per_mm2), float(hill.k1 * _UN_TO_MN), float(hill.k2),
             float(muscle.g_inf), gb, tb, float(muscle.Fmax), float(muscle.fl_rest_full), float(FL_ZERO_LENGTH_MM),
-            float(c.velocity.c_pos), float(c.velocity.v0), float(c.velocity.c_neg), float(muscle.damping),
+            float(c.velocity.c_pos), float(c.velocity.v0), float(c.velocity.c_neg), v_j, f_j, w_j, f_max,
+            float(muscle.damping),
             float(muscle.slow_fraction), _H_L, _MAX_NEWTON, OM, C1, C2, CB, float(ln.fatigue), ln.mode == "release",
             ln.mode == "isotonic", float(ln.t_release), float(ln.t_clamp_end), float(ln.counter_force_mN),
             float(ln.t_return), float(ln.return_speed), float(ln.x_max), FRF[j], AMF[j], FRS[j], AMS[j], VMF[j],
