@@ -148,8 +148,10 @@ def test_muscle_specific_configuration_is_best_and_tables_are_complete(stage):
     # overall = mean over all trials (4 IM : 2 IT here)
     per = pd.read_csv(stage["summary_out"]["per_muscle"], sep="\t")
     row = per[(per["configuration"] == "muscle_specific") & (per["animal"] == "A")].iloc[0]
+    # the three values are read back from a TSV written with 6 significant digits (docs/development.md), so
+    # their relation holds to the file's precision (up to 5e-6 relative per value), not to pytest's default 1e-6
     assert row["overall_pct"] == pytest.approx((row["n_IM"] * row["IM_pct"] + row["n_IT"] * row["IT_pct"])
-                                               / (row["n_IM"] + row["n_IT"]))
+                                               / (row["n_IM"] + row["n_IT"]), rel=2e-5)
     assert conf.loc["muscle_specific", "thesis_overall_pct"] == 11.4
     loo = stage["summary"]["leave_one_out"]
     assert len(loo) == 3 * len(TRUTH)
