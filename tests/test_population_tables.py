@@ -27,6 +27,18 @@ def test_spearman_on_printed_table_4_1_finds_exactly_the_thesis_pairs():
     assert by_pair[("B", "curv_hyp")] == ""
 
 
+def test_spearman_alpha_is_derived_from_the_nominal_alpha_and_45_pairs():
+    a = T.spearman_alpha()
+    assert a == pytest.approx(1 - 0.95 ** (1 / 45), rel=1e-12)
+    printed = float(item("spearman_chapter_4")["alpha"])
+    assert round(a, 5) == printed  # 0.0011392 rounds to the printed 0.00114
+    assert T.spearman_alpha(0.05, 1) == pytest.approx(0.05)  # one test: no correction
+    t = T.spearman_alpha_table()
+    assert list(t.quantity) == ["alpha"] and int(t.n_pairs.iloc[0]) == 45
+    with pytest.raises(ValueError, match="nominal"):
+        T.spearman_alpha(1.5, 45)
+
+
 def test_fold_variation_row_reproduces_the_printed_row():
     t = T.table_4_1(table_4_1())
     fold = t.set_index("animal").loc[T.FOLD_LABEL]
@@ -94,3 +106,37 @@ def test_force_length_r2_per_level_as_the_thesis_reports_it():
     assert s.loc["force_length_per_level", "n"] == 4
     assert s.loc["force_length_per_level", "mean"] == pytest.approx(per_level.r2.mean())
     assert s.loc["force_length_per_level", "sd"] == pytest.approx(per_level.r2.std(ddof=1))
+
+
+def test_fig_3_16_at_print_resolution_with_and_without_a_lengthening_fit(tmp_path):
+    import math
+
+    from PIL import Image
+
+    from insectmodel.population.figures import FIGURE_DPI, fig_3_16
+    p = HillParameters.from_table_4_1("D")
+    pts = points_from_parameters(p)
+    ok = fig_3_16("D", pts, p.to_dict(), tmp_path / "ok.png")
+    failed = fig_3_16("D", pts, dict(p.to_dict(), v0=math.nan, c_neg=math.nan), tmp_path / "failed.png")
+    for path in (ok, failed):
+        w, h = Image.open(path).size
+        assert FIGURE_DPI >= 300 and w > 2000 and h > 500  # four panels at print resolution
+    assert ok.read_bytes() != failed.read_bytes()  # the failed lengthening branch is visibly different
+
+
+def test_chapter_4_ranges_cover_the_registered_quantities_and_resolve_in_the_reference():
+    from insectmodel.report import registry
+    from insectmodel.report.compare import Tolerance, compare_keyed
+    r = T.chapter_4_ranges(table_4_1())
+    assert set(r.quantity) == set(registry.CHAPTER_4_RANGE_QUANTITIES)
+    spec = next(i for i in registry.REGISTRY if i.key == "chapter_4_ranges").keyed
+    cmp = compare_keyed("chapter_4_ranges", r, item("hill_curve_checks_chapter_4"), spec, Tolerance(rel=0.05, abs=0.0))
+    assert cmp.n_compared == len(registry.CHAPTER_4_RANGE_QUANTITIES)
+    # from the printed Table 4.1 the text's numbers come back within 5 % except the Fig 4.3b read-off
+    # (force at act 0.2 'from 20 mN': 16.0 mN) and the amplitude/fold values the text rounds
+    beyond = {row for row, cells in zip(cmp.rows, cmp.cells) if cells[0].beyond}
+    assert "force_at_activation_0_2_mN.range.0" in beyond and len(beyond) <= 5
+    # a perturbed parameter matrix moves the ranges (the table is computed, not read back)
+    m = table_4_1().copy()
+    m.loc["H", "k3"] = 40.0
+    assert T.chapter_4_ranges(m).set_index("quantity").loc["k3_N_mm2.range.1", "value"] == 40.0

@@ -52,4 +52,8 @@ vmax_of_activation = _jit(_f.vmax_of_activation)
 fv_shortening = _jit(_f.fv_shortening)
 fv_lengthening = _jit(_f.fv_lengthening)
 fv_lengthening_hyperbola = _jit(_f.fv_lengthening_hyperbola)
+# fv_lengthening_cap is not compiled on purpose: (v_j, w) are per-muscle constants, computed once with
+# numpy by the callers and passed in, so the numpy and compiled paths use the same bits
+fv_lengthening_velocity = _jit(_f.fv_lengthening_velocity)
+fv_lengthening_saturated_balance = _jit(_f.fv_lengthening_saturated_balance)
 hyperbola_balance_velocity = _jit(_f.hyperbola_balance_velocity)

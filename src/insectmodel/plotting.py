@@ -27,15 +27,17 @@ def svg_path(png: Path | str) -> Path:
     return Path(png).with_suffix(".svg")
 
 
-def save_figure(fig, path: Path | str, dpi: float, close: bool = True) -> Path:
-    """Write ``fig`` as ``path`` (PNG, ``dpi``) and as its SVG twin (:func:`svg_path`); return ``path``."""
+def save_figure(fig, path: Path | str, dpi: float, close: bool = True, **layout) -> Path:
+    """Write ``fig`` as ``path`` (PNG, ``dpi``) and as its SVG twin (:func:`svg_path`); return ``path``.
+
+    ``layout``: matplotlib's ``bbox_inches`` / ``pad_inches``, applied to both files alike."""
     path = Path(path)
     if path.suffix.lower() != ".png":
         raise ValueError(f"save_figure: {path}: the raster file must end in .png (the SVG is written beside it)")
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi, metadata=PNG_METADATA)
+    fig.savefig(path, dpi=dpi, metadata=PNG_METADATA, **layout)
     with matplotlib.rc_context(SVG_RC):
-        fig.savefig(svg_path(path), format="svg", metadata=SVG_METADATA)
+        fig.savefig(svg_path(path), format="svg", metadata=SVG_METADATA, **layout)
     if close:
         plt.close(fig)
     return path

@@ -15,10 +15,14 @@ read from thesis_reference.yaml must not be a global here), and no function here
 (a compiled function cannot call a plain one). This module does not import numba.
 
 The force-velocity branches are hyperbolae ``fv = c (1 + c) / (v / w + c) - c`` (eq 3.30 with
-(c, w) = (c_pos, vmax), eq 3.33 with :func:`fv_lengthening_hyperbola`); the simulators' closed-form
-inverse of eq 5.6 (:func:`hyperbola_balance_velocity`) relies on that form, and a test checks that it
-inverts :func:`fv_lengthening` / :func:`fv_shortening` (tests/test_muscle_formulas.py), so a changed
-branch that is no longer such a hyperbola fails there instead of silently diverging.
+(c, w) = (c_pos, vmax); eq 3.33 read as Hill's continuation with :func:`fv_lengthening_hyperbola` down
+to ``v_j``, continued by a saturating hyperbola beyond, :func:`fv_lengthening_cap`); the simulators'
+closed-form inverse of eq 5.6 is :func:`hyperbola_balance_velocity` on the hyperbolic parts and
+:func:`fv_lengthening_saturated_balance` beyond ``v_j``, and a test checks that together they invert
+:func:`fv_lengthening` / :func:`fv_shortening` (tests/test_simulation_compiled.py), so a changed
+branch without its inverse fails there instead of silently diverging.  The per-muscle constants of
+the continuation (v_j, w) are computed once by the caller (numpy) and passed in, so every path uses
+the same bits.
 
 Units: mm, mN, s; ``v`` > 0 = CE shortening.
 """
@@ -97,26 +101,76 @@ def fv_shortening(v, vmax, c_pos):
 
 
 def fv_lengthening_hyperbola(v0, c_neg):
-    """(c, w) of the lengthening branch written as ``c (1 + c) / (v / w + c) - c`` (eq 3.33,
-    docs/errata.md "Eq 3.33"): curvature c_neg, velocity scale v0."""
-    return c_neg, v0
+    """(c, w) of the hyperbolic part of the lengthening branch written as ``c (1 + c) / (v / w + c) - c``
+    (eq 3.33 as Hill's continuation, docs/errata.md "Eq 3.33 revisited"): curvature ``-c_neg`` (> 0),
+    velocity scale v0.  Valid for ``v_j <= v <= 0`` (:func:`fv_lengthening_cap`)."""
+    return -c_neg, v0
 
 
-def fv_lengthening(v, v0, c_neg):
-    """eq 3.33 normalised to 1 at v = 0 (v <= 0, mm/s): the hyperbola of :func:`fv_lengthening_hyperbola`."""
-    return c_neg * (1.0 + c_neg) / (v / v0 + c_neg) - c_neg  # eq 3.33 (bracket, see errata)
+def fv_lengthening_cap(v0, c_neg, f_hyp_max, f_max):
+    """(v_j mm/s, w mm/s) of the lengthening branch's saturating continuation (docs/errata.md "Eq 3.33
+    revisited"): eq 3.33 read as Hill's continuation, ``h(v) = c_L (1 + c_L) / (v / v0 + c_L) - c_L``
+    with ``c_L = -c_neg``, reaches ``f_hyp_max`` (2.25) at ``v_j``; beyond,
+    ``fv = f_max - (f_max - f_hyp_max) w / (w + v_j - v)``, whose slope at v_j equals h's (C1) and which
+    levels off at ``f_max`` (3.0).  Per muscle constants: callers evaluate this once (numpy) and pass
+    (v_j, w) to :func:`fv_lengthening` and its inverses."""
+    cl = -c_neg
+    v_j = v0 * (cl * (1.0 + cl) / (f_hyp_max + cl) - cl)  # eq 3.33 (Hill continuation) solved for v
+    slope = cl * (1.0 + cl) / (v0 * (v_j / v0 + cl) ** 2)  # |dh/dv| at v_j
+    w = (f_max - f_hyp_max) / slope
+    return v_j, w
 
 
-def hyperbola_balance_velocity(P, T, c, cw, dd, lengthening):
-    """Velocity v of eq 5.6 on one force-velocity branch: ``P fv(v) - dd v = T`` with
-    ``fv = c (1 + c) / (v / w + c) - c`` (``cw`` = c w, ``dd`` damping).
+def fv_lengthening(v, v0, c_neg, v_j, f_j, w, f_max):
+    """eq 3.33, lengthening branch (v <= 0, mm/s; docs/errata.md "Eq 3.33 revisited"): 1 at v = 0, Hill's
+    hyperbola with curvature ``c_L = -c_neg`` and velocity scale v0 down to ``v_j`` (where it reaches
+    ``f_j``), then the saturating C1 continuation to ``f_max``; (v_j, w) from :func:`fv_lengthening_cap`."""
+    cl = -c_neg
+    vh = np.maximum(v, v_j)
+    hyp = cl * (1.0 + cl) / (vh / v0 + cl) - cl  # eq 3.33 (Hill continuation)
+    e = np.maximum(v_j - v, 0.0)
+    sat = f_max - (f_max - f_j) * w / (w + e)  # saturating continuation beyond v_j
+    return np.where(v >= v_j, hyp, sat)
+
+
+def fv_lengthening_velocity(f, v0, c_neg, v_j, f_j, w, f_max):
+    """Inverse of :func:`fv_lengthening`: the (negative) shortening velocity at which the lengthening
+    factor equals ``f`` (1 <= f); ``-inf`` for f >= f_max (the muscle yields).  Call inside
+    ``np.errstate(divide="ignore", invalid="ignore")`` on arrays."""
+    cl = -c_neg
+    u = cl * (1.0 + cl) / (f + cl) - cl  # eq 3.33 (Hill continuation) solved for v / v0
+    v_sat = v_j - w * ((f_max - f_j) / (f_max - f) - 1.0)  # the saturating continuation solved for v
+    v = np.where(f <= f_j, u * v0, v_sat)
+    return np.where(f >= f_max, -np.inf, v)
+
+
+def fv_lengthening_saturated_balance(P, T, dd, v_j, f_j, w, f_max):
+    """eq 5.6 on the saturating continuation of eq 3.33 (v < v_j): the velocity v solving
+    ``P (f_max - (f_max - f_j) w / (w + e)) - dd (v_j - e) = T`` with ``e = v_j - v > 0`` (times (w + e) a
+    quadratic ``dd e^2 + b e + c0 = 0``, c0 < 0 when the solution lies beyond v_j; cancellation-free
+    root), and at it the factor fv and its slope dfv/dv (< 0).  Returns (v, fv, dfv_dv)."""
+    D = f_max - f_j
+    K = P * f_max - dd * v_j - T
+    b = K + dd * w
+    c0 = w * (K - P * D)
+    sq = np.sqrt(np.maximum(b * b - 4.0 * dd * c0, 0.0))
+    e = np.maximum(np.where(b > 0, -2.0 * c0 / (b + sq), (sq - b) / (2.0 * dd)), 0.0)
+    den = w + e
+    return v_j - e, f_max - D * w / den, -D * w / (den * den)
+
+
+def hyperbola_balance_velocity(P, T, c, cw, dd):
+    """Velocity v of eq 5.6 on one hyperbolic force-velocity branch: ``P fv(v) - dd v = T`` with
+    ``fv = c (1 + c) / (v / w + c) - c``, c > 0 (``cw`` = c w, ``dd`` damping): eq 3.30 (c_pos, vmax) or
+    the hyperbolic part of eq 3.33 (:func:`fv_lengthening_hyperbola`; beyond its ``v_j`` use
+    :func:`fv_lengthening_saturated_balance`).
 
     Multiplied by (v + c w) this is ``dd v^2 + beta v - gamma = 0``, beta = c P + dd c w + T,
-    gamma = c w (P - T); the shortening (positive, ``lengthening`` False) or lengthening (negative)
-    root with the cancellation-free formula.
+    gamma = c w (P - T).  Shortening (gamma > 0): the positive root; lengthening (gamma < 0, beta > 0):
+    the root in (-c w, 0), the larger one; both are ``-gamma / q`` when beta > 0 (cancellation-free).
     """
     beta = c * P + dd * cw + T
     gamma = cw * (P - T)
     sq = np.sqrt(beta * beta + 4.0 * dd * gamma)
     q = -0.5 * (beta + np.copysign(sq, beta))
-    return np.where((beta > 0) != lengthening, -gamma / q, q / dd)
+    return np.where(beta > 0, -gamma / q, q / dd)

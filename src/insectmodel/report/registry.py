@@ -36,6 +36,44 @@ STAGES = {
 }
 
 
+EVIDENCE: dict[str, str] = {
+    "independent": "independent evidence: nothing in the pipeline or the virtual lab was set from, tuned to or "
+                   "read back as this value",
+    "read-back": "read-back: the value is an input of the model and is printed from it",
+    "calibration": "calibration target: the virtual lab's noise or phenomena were sized to reproduce it",
+    "tuning": "tuning target: the model's parameters were tuned until it matched",
+    "input-recovery": "input recovery: the virtual lab's animals were generated from Table 4.1, so agreement shows "
+                      "that the thesis's procedures return their own inputs (a check of the method, not of the "
+                      "thesis's muscles)",
+    "derivation": "derivation: an arithmetic consequence of other printed numbers (checks the reading of the text)",
+}
+EVIDENCE_OF: dict[str, str] = {
+    # chapter 2: Table 2.1 is the model's body read back; Tables 2.6-2.12 were the stepping model's tuning target
+    "table_2_1": "read-back", "table_2_5": "read-back", "table_2_7": "read-back", "table_2_9": "read-back",
+    "table_2_11": "read-back", "table_2_4": "read-back",
+    **{f"table_2_{n}": "tuning" for n in (6, 8, 10, 12)},
+    # chapter 3: the R^2 are the virtual lab's calibration targets (docs/virtual-lab.md)
+    "r2_summary_chapter_3": "calibration", "r2_fig_3_12": "calibration",
+    # chapter 4: everything derived from the recovered Table 4.1 inherits it from the generator's input
+    "table_4_1": "input-recovery", "chapter_4_ranges": "input-recovery", "spearman_chapter_4": "input-recovery",
+    "weak_correlations_4_4_1": "input-recovery",
+    "spearman_alpha": "derivation",
+}
+
+CHAPTER_4_RANGE_QUANTITIES = tuple(
+    f"{name}.{part}" for name, parts in (
+        ("passive_force_mN_at_1_2_mm", ("range.0", "range.1")), ("passive_force_mN_at_1_6_mm", ("range.0", "range.1")),
+        ("passive_fold_at_1_2_mm", ("value",)), ("passive_fold_at_1_6_mm", ("value",)),
+        ("series_elastic_length_at_200_mN_mm", ("value",)),
+        ("half_max_activation", ("range.0", "range.1")), ("force_at_activation_0_2_mN", ("range.0", "range.1")),
+        ("k3_N_mm2", ("range.0", "range.1", "fold")), ("A", ("range.0", "range.1", "fold")),
+        ("B", ("range.0", "range.1", "fold")), ("Fmax_mN", ("range.0", "range.1", "fold")),
+        ("curv_hyp", ("range.0", "range.1", "fold")), ("vmax_inf_mm_s", ("range.0", "range.1")),
+        ("force_length_fig_4_4a1", ("max_normalised_force.0", "max_normalised_force.1",
+                                    "peak_length_mm.0", "peak_length_mm.1")),
+        ("vmax_at_activation_1_mm_s", ("range.0", "range.1"))) for part in parts)
+
+
 @dataclass(frozen=True)
 class Keyed:
     """How a long regenerated table meets named published scalars (``compare="keyed"``): each row's
@@ -65,6 +103,11 @@ class Item:
     reason: str | None = None  # why it is not (or cannot be) regenerated; shown when no output exists
     short_label: str = ""  # for results without a thesis number
     keyed: Keyed | None = None  # for compare="keyed"
+
+    @property
+    def evidence(self) -> str:
+        """What an agreement of this item with the thesis means (:data:`EVIDENCE`)."""
+        return EVIDENCE_OF.get(self.key, "independent")
 
     @property
     def short(self) -> str:
@@ -208,6 +251,21 @@ REGISTRY: tuple[Item, ...] = (
     Item("spearman_chapter_4", "result", 4, "", "Spearman rank correlations of all 45 parameter pairs",
          "4.2.2, 4.3.6", "fits", ("tables/spearman_chapter_4.tsv",), reference="spearman_chapter_4",
          compare="pairs", short_label="Spearman pairs"),
+    Item("chapter_4_ranges", "result", 4, "", "Ranges the text of 4.3.1-4.3.5 derives from Table 4.1",
+         "4.3.1-4.3.5", "fits", ("tables/chapter_4_ranges.tsv",), reference="hill_curve_checks_chapter_4",
+         compare="keyed", short_label="Chapter-4 ranges",
+         keyed=Keyed("quantity", "value", ("quantity",), tuple((q, q) for q in CHAPTER_4_RANGE_QUANTITIES))),
+    Item("weak_correlations_4_4_1", "result", 4, "", "Weak correlations of section 4.4.1 (R² of a linear fit)",
+         "4.4.1", "fits", ("tables/weak_correlations_4_4_1.tsv",), reference="weak_correlations_4_4_1",
+         compare="keyed", short_label="Weak correlations R²",
+         keyed=Keyed("pair", "r2", ("pair",), (("A-B", "pairs.0.r2"), ("B-c_neg", "pairs.1.r2"),
+                                               ("curv_hyp-c_neg", "pairs.2.r2")))),
+    Item("r2_fig_3_12", "result", 3, "", "R² of the example muscle's per-level force-length fits (Fig 3.12a/b)",
+         "3.3.4", "fits", ("tables/fig_3_12_r2.tsv",), reference="fig_3_12_r2", compare="keyed",
+         short_label="Fig 3.12 R²", keyed=Keyed("panel", "r2", ("panel",), (("a", "a"), ("b", "b")))),
+    Item("spearman_alpha", "result", 4, "", "Spearman alpha derived from the nominal 0.05 over the 45 pairs (Sidak)",
+         "4.2.2", "fits", ("tables/spearman_alpha.tsv",), reference="spearman_chapter_4", compare="keyed",
+         short_label="Spearman alpha", keyed=Keyed("quantity", "value", ("quantity",), (("alpha", "alpha"),))),
     # ---------------------------------------------------------------- chapter 5
     _tab(5, 1, "Simulation performance (NRMSD) of all muscles", "5.3.3", "simulation", reference="table_5_1"),
     _fig(5, 1, "Overview of the four model configurations", "5.2.1.4", "report", schematic=True),

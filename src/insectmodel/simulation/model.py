@@ -151,10 +151,12 @@ def ce_force(c: Curves, d: Damping, L, v, act):
 def ce_velocity(c: Curves, d: Damping, L, act, target_mN):
     """Solve eq 5.6 (+ damping) for the CE shortening velocity at which CE || PE carries ``target_mN``.
 
-    The active part uses the hyperbolae of eqs 3.30 (shortening) and 3.33 (lengthening) exactly as
-    :class:`insectmodel.muscle.curves.ForceVelocity` evaluates them, with linear damping, so on each branch the balance is a quadratic
-    in v, solved in closed form with the cancellation-free root formula.  The CE side force is
-    strictly decreasing in v (damping > 0), so the solution is unique.
+    The active part uses eqs 3.30 (shortening) and 3.33 (lengthening: Hill's continuation and its
+    saturating continuation beyond v_j) exactly as :class:`insectmodel.muscle.curves.ForceVelocity`
+    evaluates them, with linear damping, so on each part the balance is a quadratic in v, solved in closed
+    form by the formulas the integrator uses (:func:`insectmodel.muscle.formulas.hyperbola_balance_velocity`,
+    :func:`~insectmodel.muscle.formulas.fv_lengthening_saturated_balance`).  The CE side force is strictly
+    decreasing in v (damping > 0), so the solution is unique.
     """
     p = c.p
     P = np.maximum(p.Fmax * c.force_length(act, L), 0.0)  # isometric active force (mN)
@@ -164,19 +166,15 @@ def ce_velocity(c: Curves, d: Damping, L, act, target_mN):
     vm = c.vmax(act)
     cp = p.c_pos
     with np.errstate(divide="ignore", invalid="ignore"):
-        # shortening (v >= 0, T <= P): P (cp (1+cp) / (v/vm + cp) - cp) - ds v = T, times (v + cp vm):
-        #   ds v^2 + (cp (P + ds vm) + T) v - cp vm (P - T) = 0   (valid also for vm -> 0)
-        b = cp * (P + ds * vm) + T
-        C = cp * vm * (P - T)
-        disc = np.sqrt(np.maximum(b * b + 4.0 * ds * C, 0.0))
-        v_pos = np.where(b > 0, 2.0 * C / (b + disc), (disc - b) / (2.0 * ds))
-        # lengthening (v < 0, T > P): P (cn (1+cn) / (v/v0 + cn) - cn) - dl v = T, times (v + cn v0):
-        #   dl v^2 + (cn (P + dl v0) + T) v - cn v0 (P - T) = 0, the negative root
-        cn, v0 = _f.fv_lengthening_hyperbola(p.v0, p.c_neg)  # eq 3.33's hyperbola (c, w)
-        b2 = cn * (P + dl * v0) + T
-        C2 = cn * v0 * (P - T)
-        disc2 = np.sqrt(np.maximum(b2 * b2 + 4.0 * dl * C2, 0.0))
-        v_neg = np.where(b2 >= 0, (-b2 - disc2) / (2.0 * dl), -2.0 * C2 / (disc2 - b2))
+        # shortening (v >= 0, T <= P): P (cp (1+cp) / (v/vm + cp) - cp) - ds v = T (valid also for vm -> 0)
+        v_pos = _f.hyperbola_balance_velocity(P, T, cp, cp * vm, ds)
+        # lengthening (v < 0, T > P), eq 3.33 as Hill's continuation (docs/errata.md "Eq 3.33 revisited"):
+        # the root in (-c_L v0, 0) of the hyperbolic part, and beyond v_j the saturating continuation
+        cl, v0 = _f.fv_lengthening_hyperbola(p.v0, p.c_neg)  # (c, w) of the hyperbolic part
+        v_neg = _f.hyperbola_balance_velocity(P, T, cl, cl * v0, dl)
+        v_j, f_j, w_j = curves.ForceVelocity.lengthening_cap(p.v0, p.c_neg)
+        v_sat = _f.fv_lengthening_saturated_balance(P, T, dl, v_j, f_j, w_j, curves.LENGTHENING_MAX_FACTOR)[0]
+        v_neg = np.where(v_neg >= v_j, v_neg, v_sat)
     return np.where(T > P, v_neg, v_pos)
 
 
@@ -200,9 +198,13 @@ class StageModel:
         self.L0 = curves.FL_ZERO_LENGTH_MM
         self.ds = d.lengthening_mN_s_per_mm * d.shortening_factor
         self.dl = d.lengthening_mN_s_per_mm
+        # eq 3.33 as Hill's continuation: curvature -c_neg, velocity scale v0 (errata "Eq 3.33 revisited"),
+        # then the saturating continuation beyond v_j
         self.c_l, w_l = _f.fv_lengthening_hyperbola(p.v0, p.c_neg)  # eq 3.33 as c (1 + c) / (v / w + c) - c
         self.cw_l = self.c_l * w_l
         self.c1w_l = self.c_l * (1.0 + self.c_l) * w_l
+        self.v_j, self.f_j, self.w_j = curves.ForceVelocity.lengthening_cap(p.v0, p.c_neg)
+        self.f_max = curves.LENGTHENING_MAX_FACTOR
         self.any_isotonic = bool(np.any(np.isfinite(self.lse_c)))
         self.set_factors(self.activation_factors(act))
 
@@ -227,9 +229,10 @@ class StageModel:
 
         Both branches of eq 5.6 + damping (eq 3.30 for v >= 0, eq 3.33 for v < 0) have the form
         ``P (c (1 + c) / (v / w + c) - c) - dd v = T`` with (c, w, dd) = (c_pos, vmax, d_short) or
-        (c_neg, v0, d_long); multiplied by (v + c w) this is ``dd v^2 + beta v - gamma = 0`` with
-        ``gamma > 0``, whose positive (shortening) or negative (lengthening) root is taken with the
-        cancellation-free formula.  Call inside ``np.errstate(all="ignore")``.
+        (-c_neg, v0, d_long) (eq 3.33 as Hill's continuation, docs/errata.md "Eq 3.33 revisited");
+        multiplied by (v + c w) this is ``dd v^2 + beta v - gamma = 0``, whose positive (shortening) root
+        or, when lengthening, root in (-c w, 0) is taken with the cancellation-free formula; beyond
+        ``v_j`` the lengthening branch is the saturating continuation (as in the curves).  Call inside ``np.errstate(all="ignore")``.
         """
         p = self.p
         fl = _f.fl_shape(L, self.freq, self.amp, self.L0)  # eq 3.29
@@ -253,9 +256,18 @@ class StageModel:
             dd = np.where(lengthening, self.dl, self.ds)
         else:  # all shortening (or isometric)
             c, cw, c1w, dd = p.c_pos, self.cw_s, self.c1w_s, self.ds
-        v = _f.hyperbola_balance_velocity(P, T, c, cw, dd, lengthening)  # eq 5.6 on the branch
+        v = _f.hyperbola_balance_velocity(P, T, c, cw, dd)  # eq 5.6 on the hyperbolic part of the branch
         den = v + cw
         tq = c1w / den
         dF_dv = -P * tq / den - dd  # slope of eq 5.6 + damping (< 0)
         dF_dL = p.Fmax * fl_L * (tq - c) + p.k2 * pf  # (tq - c) = fv, eqs 3.30 / 3.33
+        if lengthening.any():
+            # beyond v_j eq 3.33 continues as a saturating hyperbola (curves.ForceVelocity.lengthening_cap)
+            sat = lengthening & (v < self.v_j)
+            if sat.any():
+                v_s, fv_s, dfv_s = _f.fv_lengthening_saturated_balance(P, T, dd, self.v_j, self.f_j, self.w_j,
+                                                                       self.f_max)
+                v = np.where(sat, v_s, v)
+                dF_dv = np.where(sat, P * dfv_s - dd, dF_dv)
+                dF_dL = np.where(sat, p.Fmax * fl_L * fv_s + p.k2 * pf, dF_dL)
         return v, (kse + dF_dL) / -dF_dv

@@ -22,16 +22,17 @@ def _build(tag):
     # closure variable (the formulas' hash, part of numba's cache key)
 
     @njit(cache=True, error_model="numpy")
-    def fv_vmax_(v, vm, c_pos, v0, c_neg):
-        """MuscleModel.velocity_factor_vmax: eq 3.30 for v >= 0, eq 3.33 for v < 0."""
+    def fv_vmax_(v, vm, c_pos, v0, c_neg, v_j, f_j, w_j, f_max):
+        """MuscleModel.velocity_factor_vmax: eq 3.30 for v >= 0, eq 3.33 for v < 0 (Hill's continuation
+        and its saturating continuation beyond v_j; (v_j, f_j, w_j) from curves.ForceVelocity.lengthening_cap)."""
         tag  # noqa: B018
         if v >= 0.0:
             return _j.fv_shortening(np.maximum(v, 0.0), np.maximum(vm, 1e-300), c_pos)  # eq 3.30
-        return _j.fv_lengthening(np.minimum(v, 0.0), v0, c_neg)  # eq 3.33
+        return _j.fv_lengthening(np.minimum(v, 0.0), v0, c_neg, v_j, f_j, w_j, f_max)[()]  # eq 3.33 (0-d -> float)
 
     @njit(cache=True, error_model="numpy")
-    def lane_(t, L0, k_se, k1, k2, g_inf, gb, tb, Fmax, fl_rest, FL0, c_pos, v0, c_neg, d_ce, s_frac, h_l,
-              max_newton, OM, C1, C2, CB, fat, is_rel, is_iso, t_rel, t_cl, f_cmd, t_ret, v_ret, x_max, FRF, AMF, FRS, AMS, VMF,
+    def lane_(t, L0, k_se, k1, k2, g_inf, gb, tb, Fmax, fl_rest, FL0, c_pos, v0, c_neg, v_j, f_j, w_j, f_max,
+              d_ce, s_frac, h_l, max_newton, OM, C1, C2, CB, fat, is_rel, is_iso, t_rel, t_cl, f_cmd, t_ret, v_ret, x_max, FRF, AMF, FRS, AMS, VMF,
               VMS, XC, XDC, m, b_lev, K_st, D_st, tau_m, l0, x0, w0, u0, q, out_x, out_f, out_l):
         """One lane over the whole grid; q (branch forces) is updated in place; returns
         (l, x, w, u, number of unconverged steps)."""
@@ -131,12 +132,12 @@ def _build(tag):
                 iss2 = Fmax * _j.fl_shape(l - h_l, frs, ams, FL0) / fl_rest
                 v = -u
                 hv = 1e-6 * np.maximum(1.0, np.abs(v))
-                fvf0 = fv_vmax(v, vmf, c_pos, v0, c_neg)
-                fvf1 = fv_vmax(v + hv, vmf, c_pos, v0, c_neg)
-                fvf2 = fv_vmax(v - hv, vmf, c_pos, v0, c_neg)
-                fvs0 = fv_vmax(v, vms, c_pos, v0, c_neg)
-                fvs1 = fv_vmax(v + hv, vms, c_pos, v0, c_neg)
-                fvs2 = fv_vmax(v - hv, vms, c_pos, v0, c_neg)
+                fvf0 = fv_vmax(v, vmf, c_pos, v0, c_neg, v_j, f_j, w_j, f_max)
+                fvf1 = fv_vmax(v + hv, vmf, c_pos, v0, c_neg, v_j, f_j, w_j, f_max)
+                fvf2 = fv_vmax(v - hv, vmf, c_pos, v0, c_neg, v_j, f_j, w_j, f_max)
+                fvs0 = fv_vmax(v, vms, c_pos, v0, c_neg, v_j, f_j, w_j, f_max)
+                fvs1 = fv_vmax(v + hv, vms, c_pos, v0, c_neg, v_j, f_j, w_j, f_max)
+                fvs2 = fv_vmax(v - hv, vms, c_pos, v0, c_neg, v_j, f_j, w_j, f_max)
                 Fce = wf * isf0 * fvf0 + ws * iss0 * fvs0 + d_ce * u
                 dFce_dl = (wf * (isf1 - isf2) * fvf0 + ws * (iss1 - iss2) * fvs0) / (2 * h_l)
                 dFce_dv = (wf * isf0 * (fvf1 - fvf2) + ws * iss0 * (fvs1 - fvs2)) / (2 * hv)
