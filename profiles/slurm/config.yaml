@@ -42,16 +42,23 @@ group-components:
   per_animal: 5
   chapter_2_tables: 8
 # BEGIN measured (written by benchmarks/measure_rule_resources.py --write; do not edit by hand)
-# measured 2026-12-18 on vm (2 cores, shared) from the 124 finished jobs of one run
-# of the default config; Snakemake process 168 MiB. Policy: mem_mb = 1.5 x peak RSS (script + child) + 336 MiB,
+# measured 2026-12-18 on vm (2 cores, shared) from the 145 finished jobs of one run
+# of the default config; Snakemake process 191 MiB. Policy: mem_mb = 1.5 x peak RSS (script + child) + 381 MiB,
 # rounded up to 100, >= 500; runtime = 2.0 x longest job + 60 s, in minutes, >= 5.
 # Per-job numbers: profiles/slurm/measured_resources.tsv
+# NOT MEASURED (no finished job in the measured run; default-resources apply): stepping_run_quarter_dt
 set-threads:
   chapter_3_figures: 1
   chapter_4_figures: 1
   extract_animal: 1
   fit_animal: 1
+  hill_stepping_animal: 1
+  hill_stepping_linear: 1
+  hill_stepping_population: 1
+  hill_stepping_summary: 1
+  hill_stepping_video: 1
   ideal_fit_animal: 1
+  kinetics_animal: 1
   population_tables: 1
   recovery_table: 1
   report_animal_page: 1
@@ -65,11 +72,11 @@ set-threads:
   stepping_robustness: 1
   stepping_run: 1
   stepping_run_half_dt: 1
-  stepping_run_quarter_dt: 1
   stepping_state_table: 1
   stepping_summary: 1
   stepping_table_2_1: 1
   stepping_video: 1
+  stepping_working_point: 1
   validate_animal: 1
   validation_summary: 1
   virtual_lab_ideal_animal: 1
@@ -79,27 +86,33 @@ set-resources:
   chapter_4_figures: {mem_mb: 700, runtime: 5}
   extract_animal: {mem_mb: 600, runtime: 5}
   fit_animal: {mem_mb: 600, runtime: 5}
-  ideal_fit_animal: {mem_mb: 600, runtime: 5}
+  hill_stepping_animal: {mem_mb: 900, runtime: 5}
+  hill_stepping_linear: {mem_mb: 700, runtime: 5}
+  hill_stepping_population: {mem_mb: 900, runtime: 5}
+  hill_stepping_summary: {mem_mb: 700, runtime: 5}
+  hill_stepping_video: {mem_mb: 1600, runtime: 5}
+  ideal_fit_animal: {mem_mb: 700, runtime: 5}
+  kinetics_animal: {mem_mb: 600, runtime: 5}
   population_tables: {mem_mb: 600, runtime: 5}
   recovery_table: {mem_mb: 600, runtime: 5}
-  report_animal_page: {mem_mb: 500, runtime: 5}
-  report_animal_traces: {mem_mb: 600, runtime: 5}
-  report_index: {mem_mb: 500, runtime: 5}
-  report_schematics: {mem_mb: 500, runtime: 5}
-  simulation_activation: {mem_mb: 700, runtime: 5}
-  simulation_models: {mem_mb: 600, runtime: 5}
+  report_animal_page: {mem_mb: 600, runtime: 5}
+  report_animal_traces: {mem_mb: 700, runtime: 5}
+  report_index: {mem_mb: 600, runtime: 5}
+  report_schematics: {mem_mb: 600, runtime: 5}
+  simulation_activation: {mem_mb: 1000, runtime: 5}
+  simulation_models: {mem_mb: 800, runtime: 5}
   simulation_summary: {mem_mb: 700, runtime: 5}
-  stepping_figure: {mem_mb: 600, runtime: 5}
-  stepping_robustness: {mem_mb: 600, runtime: 9}
-  stepping_run: {mem_mb: 600, runtime: 5}
+  stepping_figure: {mem_mb: 700, runtime: 5}
+  stepping_robustness: {mem_mb: 700, runtime: 7}
+  stepping_run: {mem_mb: 700, runtime: 5}
   stepping_run_half_dt: {mem_mb: 600, runtime: 5}
-  stepping_run_quarter_dt: {mem_mb: 600, runtime: 6}
   stepping_state_table: {mem_mb: 600, runtime: 5}
   stepping_summary: {mem_mb: 600, runtime: 5}
   stepping_table_2_1: {mem_mb: 600, runtime: 5}
   stepping_video: {mem_mb: 1200, runtime: 5}
-  validate_animal: {mem_mb: 500, runtime: 5}
+  stepping_working_point: {mem_mb: 700, runtime: 10}
+  validate_animal: {mem_mb: 700, runtime: 5}
   validation_summary: {mem_mb: 500, runtime: 5}
-  virtual_lab_ideal_animal: {mem_mb: 800, runtime: 18}
+  virtual_lab_ideal_animal: {mem_mb: 1000, runtime: 5}
   virtual_lab_review: {mem_mb: 700, runtime: 5}
 # END measured

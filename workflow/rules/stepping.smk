@@ -237,7 +237,7 @@ rule stepping_robustness:
     threads: 1
     resources:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=3,
+        runtime=5,
     params:
         section=STEP,
     script:

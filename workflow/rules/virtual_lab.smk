@@ -74,8 +74,8 @@ rule virtual_lab_ideal_animal:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
-        runtime=4,
+        mem_mb=600,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
     params:
         seed=lambda wc: VL["seeds"][wc.animal],
         # the generator's code: a changed virtual muscle re-makes the ideal recordings (params trigger)
