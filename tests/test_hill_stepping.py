@@ -112,7 +112,9 @@ def test_hill_extensor_drives_the_leg_and_replaces_the_linear_actuator():
          "rate_cap_hz": 200.0, "max_level": 4.0},
         "middle_sideways", MuscleModel(HillParameters.from_table_4_1("A"), ActivationDynamics(0.03, 6, 0.03, 6)),
         DAMP, 1.41, "A")
-    cfg = simulate.RunConfig("middle_sideways", duration_s=4.0, extensor=spec)
+    # 5 s: with eq 3.33 as Hill's continuation (virtual lab 1.2.1) A's leg settles into its 0.88 s cycle later
+    # than before, and a 4 s run held only two whole cycles after the 1 s start-up
+    cfg = simulate.RunConfig("middle_sideways", duration_s=5.0, extensor=spec)
     s = simulate.setup(cfg)
     res = simulate.run(cfg, s)
     tb = res.table
@@ -125,10 +127,10 @@ def test_hill_extensor_drives_the_leg_and_replaces_the_linear_actuator():
     assert s.data.qfrc_applied[jid] == pytest.approx(-0.4 * tb["ext_force_mN"].iloc[-1], rel=0.2, abs=1.0)
     assert tb["ext_force_mN"].max() > 20
     # the force lags the command: activation dynamics are in the loop
-    summ = hill_pipeline.run_summary(res, "middle_sideways", 4.0, 1.0, {"min_cycles": 1, "max_period_cv": 1,
+    summ = hill_pipeline.run_summary(res, "middle_sideways", 5.0, 1.0, {"min_cycles": 1, "max_period_cv": 1,
                                                                           "min_conformity": 0})
     assert summ["rise_delay_s"] > 0.005 and summ["cycles"] >= 3
-    assert analysis.summary(res.transitions, "middle_sideways", 4.0, start_s=1.0)["conformity"] == 1.0
+    assert analysis.summary(res.transitions, "middle_sideways", 5.0, start_s=1.0)["conformity"] == 1.0
     # without the plug-in the same config is the linear model (act_ext is the command, no hill columns)
     lin = simulate.run(replace(cfg, extensor=None, duration_s=0.5))
     assert "ext_force_mN" not in lin.table

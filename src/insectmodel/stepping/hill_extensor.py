@@ -118,6 +118,9 @@ class HillExtensorSpec:
         P[hk.P_CL] = c_l
         P[hk.P_CWL] = c_l * w_l
         P[hk.P_C1WL] = c_l * (1.0 + c_l) * w_l
+        # beyond v_j eq 3.33 continues as the saturating hyperbola (errata "Eq 3.33 revisited"), as in StageModel
+        P[hk.P_VJ], P[hk.P_FJ], P[hk.P_WJ] = curves.ForceVelocity.lengthening_cap(p.v0, p.c_neg)
+        P[hk.P_FLMAX] = curves.LENGTHENING_MAX_FACTOR
         P[hk.P_LSEC] = np.inf  # no servo: the SE length is the muscle-tendon length minus the CE length
         P[hk.P_DS] = self.damping.lengthening_mN_s_per_mm * self.damping.shortening_factor
         P[hk.P_DL] = self.damping.lengthening_mN_s_per_mm

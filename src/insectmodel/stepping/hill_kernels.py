@@ -35,8 +35,8 @@ WS_SIZE = 16
 # parameter indices
 (P_FMAX, P_K1, P_K2, P_KS, P_CPOS, P_CL, P_CWL, P_C1WL, P_LSEC, P_DS, P_DL, P_L0, P_CURV, P_VMAXINF, P_TAU,
  P_FREQ_OFF, P_ACT_OFF, P_AMP_INT, P_AMP_SLOPE, P_VMAX_CONST, P_GAMMA, P_TOL, P_MAXNEWTON, P_BISECT, P_H,
- P_ARM, P_LREF, P_GREF, P_SENS_Q, P_SENS_V, P_DOF) = range(31)
-P_SIZE = 32
+ P_ARM, P_LREF, P_GREF, P_SENS_Q, P_SENS_V, P_DOF, P_VJ, P_FJ, P_WJ, P_FLMAX) = range(35)
+P_SIZE = 36
 
 
 def _build(tag):
@@ -77,7 +77,8 @@ def _build(tag):
         rest[0] = rest_stage
         s = _k.solve_stage(base, hg, Y, F, 0, P[P_FMAX:P_FMAX + 1], P[P_K1:P_K1 + 1], P[P_K2:P_K2 + 1],
                            P[P_KS:P_KS + 1], P[P_CPOS:P_CPOS + 1], P[P_CL:P_CL + 1], P[P_CWL:P_CWL + 1],
-                           P[P_C1WL:P_C1WL + 1], rest, P[P_LSEC:P_LSEC + 1], P[P_DS], P[P_DL], P[P_L0],
+                           P[P_C1WL:P_C1WL + 1], P[P_VJ:P_VJ + 1], P[P_FJ:P_FJ + 1], P[P_WJ:P_WJ + 1],
+                           P[P_FLMAX], rest, P[P_LSEC:P_LSEC + 1], P[P_DS], P[P_DL], P[P_L0],
                            lo, hi, mn, ba, tol)
         if not s < tol:
             return 1
@@ -88,7 +89,8 @@ def _build(tag):
         rest[0] = rest_end
         s = _k.solve_stage(base, hg, Y, F, 0, P[P_FMAX:P_FMAX + 1], P[P_K1:P_K1 + 1], P[P_K2:P_K2 + 1],
                            P[P_KS:P_KS + 1], P[P_CPOS:P_CPOS + 1], P[P_CL:P_CL + 1], P[P_CWL:P_CWL + 1],
-                           P[P_C1WL:P_C1WL + 1], rest, P[P_LSEC:P_LSEC + 1], P[P_DS], P[P_DL], P[P_L0],
+                           P[P_C1WL:P_C1WL + 1], P[P_VJ:P_VJ + 1], P[P_FJ:P_FJ + 1], P[P_WJ:P_WJ + 1],
+                           P[P_FLMAX], rest, P[P_LSEC:P_LSEC + 1], P[P_DS], P[P_DL], P[P_L0],
                            lo, hi, mn, ba, tol)
         if not s < tol:
             return 1
