@@ -61,6 +61,11 @@ stepping:
       activation: [0.0, 0.5]         # .test: [0.0, 0.25, 0.5, 1.0]
     stable: {min_conformity: 0.8, max_period_cv: 0.1, min_cycle_fraction: 0.5}
   video: {duration_s: 0.5, fps: 10, width: 160, height: 120, camera: leg}  # .test: 5 s, 20 fps, 320x240
+  working_point:                     # .test: one condition, 2 s runs, a 3 x 3 map
+    conditions: [middle_sideways]
+    duration_s: 2.0
+    levels: [-0.3, 0.3]
+    map_levels: [-0.3, 0.0, 0.3]
   model: {}
 
 simulation:
@@ -125,3 +130,27 @@ population:
   # virtual-lab ground truth, read only by the recovery-table rule
   ground_truth_dir: ground_truth     # .test: the ground truth of .test/raw_data
 
+
+hill_stepping:
+  # issue 15: the fitted extensor drives the chapter-2 middle leg (docs/hill-stepping.md)
+  conditions: [middle_sideways]      # .test: one condition
+  configurations: [muscle_specific, all_averaged]  # .test: two of the four
+  duration_s: 4.0                    # .test: 30.0
+  configuration_duration_s: 3.0      # .test: 12.0
+  half_dt_configurations: [muscle_specific]
+  trajectory_configuration: muscle_specific
+  activation_paradigm: IT_phys
+  geometry: {moment_arm_mm: 0.4, reference_angle_deg: 90.0}
+  rate_cap_hz: null
+  max_level: 4.0
+  report_levels: [0.1, 0.95]
+  robustness:
+    conditions: [middle_sideways]
+    duration_s: 3.0                  # .test: 12.0
+    seeds: [11]
+    levels:
+      angle: [0.0, 0.05]             # .test: two levels
+      activation: [0.0, 1.0]
+  figure_animal: A
+  figure_window_s: [1.0, 3.0]        # .test: [10.0, 13.0]
+  video: {duration_s: 1.0}           # .test: 3.0
