@@ -140,3 +140,23 @@ def test_chapter_4_ranges_cover_the_registered_quantities_and_resolve_in_the_ref
     m = table_4_1().copy()
     m.loc["H", "k3"] = 40.0
     assert T.chapter_4_ranges(m).set_index("quantity").loc["k3_N_mm2.range.1", "value"] == 40.0
+
+
+def test_recovery_table_splits_the_bias_and_shows_the_corrected_estimate_beside_the_thesiss():
+    def table(vals, lo, hi):
+        return pd.DataFrame({"parameter": list(vals), "value": list(vals.values()),
+                             "ci_low": [vals[k] * lo for k in vals], "ci_high": [vals[k] * hi for k in vals]})
+
+    truth = {"A": {"Fmax": 100.0, "k3": 12.0}}
+    ideal = {"A": table({"Fmax": 96.0, "k3": 10.5}, 1, 1)}
+    rec = {"A": table({"Fmax": 95.0, "k3": 10.4}, 0.99, 1.01)}
+    cor = {"A": table({"Fmax": 99.5, "k3": 11.9}, 0.98, 1.02)}
+    tab = T.recovery_table(rec, ideal, truth, cor).set_index("parameter")
+    assert tab.loc["Fmax", "bias_procedure_rel"] == pytest.approx(-0.04)
+    assert tab.loc["k3", "bias_procedure_rel"] == pytest.approx(-0.125)
+    assert tab.loc["k3", "corrected_rel_error_vs_input"] == pytest.approx(-0.1 / 12)
+    assert bool(tab.loc["k3", "corrected_input_in_ci"]) and not bool(tab.loc["k3", "input_in_ci"])
+    assert "release step" in tab.loc["k3", "cause"] and "Gompertz" in tab.loc["Fmax", "cause"]
+    s = T.recovery_summary(tab.reset_index()).set_index("parameter")
+    assert s.loc["k3", "coverage_input_corrected"] == 1.0 and s.loc["k3", "coverage_input"] == 0.0
+    assert s.loc["Fmax", "median_bias_procedure_rel"] == pytest.approx(-0.04)

@@ -1,6 +1,12 @@
 # Stage: per-animal Hill-type fits of thesis section 3.3 (issue 4), with bootstrap intervals.
 # Output contract: results/fits/{animal}/parameters.tsv (parameter, value, unit, ci_low, ci_high),
 # quality.tsv (curve, status, reason, n_points, r2); read with insectmodel.fitting.load_parameters.
+# Beside it (issue 13) the corrected estimators: parameters_corrected.tsv (same columns) and corrections.tsv;
+# fits.estimator picks the table chapters 4 and 5 read (FIT_PARAMETERS; default thesis = parameters.tsv).
+
+FIT_PARAMETERS = {"thesis": "parameters.tsv", "corrected": "parameters_corrected.tsv"}[
+    config["fits"].get("estimator", "thesis")
+]
 
 
 rule fit_animal:
@@ -27,4 +33,31 @@ rule fit_animal:
         "../scripts/fit_animal.py"
 
 
+rule fit_animal_corrected:
+    input:
+        points=RESULTS / "extraction" / "{animal}" / "points.tsv",
+        fatigue=RESULTS / "extraction" / "{animal}" / "fatigue.tsv",
+        status=RESULTS / "validation" / "{animal}.status.json",
+        raw=animal_raw_files,
+    output:
+        parameters=RESULTS / "fits" / "{animal}" / "parameters_corrected.tsv",
+        corrections=RESULTS / "fits" / "{animal}" / "corrections.tsv",
+    log:
+        "logs/fits/{animal}_corrected.log",
+    benchmark:
+        "logs/benchmark/fit_animal_corrected/{animal}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
+    params:
+        folder=lambda wc: str(RAW / wc.animal),
+        outdir=lambda wc: str(RESULTS / "fits" / wc.animal),
+    script:
+        "../scripts/fit_animal_corrected.py"
+
+
 ALL_TARGETS.append(per_valid_animal(str(RESULTS / "fits" / "{animal}" / "parameters.tsv")))
+ALL_TARGETS.append(per_valid_animal(str(RESULTS / "fits" / "{animal}" / "parameters_corrected.tsv")))

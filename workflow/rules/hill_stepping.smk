@@ -32,7 +32,7 @@ rule hill_stepping_animal:
 
 rule hill_stepping_population:
     input:
-        params=lambda wc: [str(RESULTS / "fits" / a / "parameters.tsv") for a in hill_param_animals()],
+        params=lambda wc: [str(RESULTS / "fits" / a / FIT_PARAMETERS) for a in hill_param_animals()],
         paradigms=per_simulation_animal(str(SIM / "{animal}" / "activation_paradigms.tsv")),
     output:
         runs=HILL_DIR / "population" / "runs.tsv",

@@ -9,7 +9,7 @@ FIGS_4 = [f"fig_4_{n}" for n in range(1, 12)]
 
 rule population_tables:
     input:
-        parameters=per_valid_animal(str(RESULTS / "fits" / "{animal}" / "parameters.tsv")),
+        parameters=per_valid_animal(str(RESULTS / "fits" / "{animal}" / FIT_PARAMETERS)),
         quality=per_valid_animal(str(RESULTS / "fits" / "{animal}" / "quality.tsv")),
         extraction=per_valid_animal(str(RESULTS / "extraction" / "{animal}" / "summary.json")),
     output:
@@ -49,7 +49,7 @@ rule population_tables:
 rule chapter_3_figures:
     input:
         points=RESULTS / "extraction" / EXAMPLE_ANIMAL / "points.tsv",
-        parameters=RESULTS / "fits" / EXAMPLE_ANIMAL / "parameters.tsv",
+        parameters=RESULTS / "fits" / EXAMPLE_ANIMAL / FIT_PARAMETERS,
         intermediate=RESULTS / "fits" / EXAMPLE_ANIMAL / "intermediate.tsv",
     output:
         **_fig_outputs(FIGS_3, 3),
@@ -71,7 +71,7 @@ rule chapter_3_figures:
 
 rule chapter_4_figures:
     input:
-        parameters=per_valid_animal(str(RESULTS / "fits" / "{animal}" / "parameters.tsv")),
+        parameters=per_valid_animal(str(RESULTS / "fits" / "{animal}" / FIT_PARAMETERS)),
         points=per_valid_animal(str(RESULTS / "extraction" / "{animal}" / "points.tsv")),
     output:
         **_fig_outputs(FIGS_4, 4),
@@ -129,6 +129,7 @@ rule ideal_fit_animal:
 rule recovery_table:
     input:
         recovered=per_synthetic_animal(str(RESULTS / "fits" / "{animal}" / "parameters.tsv")),
+        corrected=per_synthetic_animal(str(RESULTS / "fits" / "{animal}" / "parameters_corrected.tsv")),
         ideal=per_synthetic_animal(str(RESULTS / "ideal" / "{animal}" / "parameters.tsv")),
         truth=per_synthetic_animal(str(GROUND_TRUTH / "{animal}.yaml")),
     output:

@@ -18,8 +18,8 @@ rule simulation_activation:
     input:
         raw=animal_raw_files,
         status=RESULTS / "validation" / "{animal}.status.json",
-        params=RESULTS / "fits" / "{animal}" / "parameters.tsv",
-        all_params=per_simulation_animal(str(RESULTS / "fits" / "{animal}" / "parameters.tsv")),
+        params=RESULTS / "fits" / "{animal}" / FIT_PARAMETERS,
+        all_params=per_simulation_animal(str(RESULTS / "fits" / "{animal}" / FIT_PARAMETERS)),
     output:
         trials=SIM / "{animal}" / "activation_trials.tsv",
         paradigms=SIM / "{animal}" / "activation_paradigms.tsv",
@@ -43,7 +43,7 @@ rule simulation_activation:
 rule simulation_models:
     input:
         raw=animal_raw_files,
-        params=per_simulation_animal(str(RESULTS / "fits" / "{animal}" / "parameters.tsv")),
+        params=per_simulation_animal(str(RESULTS / "fits" / "{animal}" / FIT_PARAMETERS)),
         paradigms=per_simulation_animal(str(SIM / "{animal}" / "activation_paradigms.tsv")),
         points=RESULTS / "extraction" / "{animal}" / "points.tsv",
     output:

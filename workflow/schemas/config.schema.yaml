@@ -256,6 +256,17 @@ properties:
       ci_level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       c_neg_min: {type: number, exclusiveMaximum: -1}
       lengthening_reference: {type: string, enum: [release_f1, gompertz]}
+      estimator: {type: string, enum: [thesis, corrected]}
+      corrected:
+        type: object
+        additionalProperties: false
+        properties:
+          fatigue: {type: boolean}
+          recoil: {type: boolean}
+          passive_drift: {type: boolean}
+          force_bandwidth_hz: {type: [number, "null"], exclusiveMinimum: 0}
+          force_bandwidth_rel_sd: {type: number, minimum: 0}
+          ce_degree: {type: integer, minimum: 1, maximum: 6}
     required: [k3_source, bootstrap_replicates, bootstrap_seed, ci_level]
   population:
     type: object

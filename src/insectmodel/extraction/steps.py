@@ -254,3 +254,81 @@ def analyse_release(trace: Trace, release_s: float, q: QuickReleaseSettings, set
                 se_step_mm=L1 - L2, slope_ratio=ratio, steady_within_window=bool(steady), meets_step=bool(meets_step),
                 length_noise_mm=sigma,
                 line_a=a, line_t0=t0, iterations=iters)
+
+
+
+def deconvolve_first_order(force: np.ndarray, dt: float, bandwidth_hz: float | None) -> np.ndarray:
+    """Inverse of a first-order transducer of ``bandwidth_hz`` (exact for the discrete filter
+    y[n] = a y[n-1] + (1 - a) x[n]); ``None`` or 0: the input unchanged."""
+    f = np.asarray(force, float)
+    if not bandwidth_hz:
+        return f.copy()
+    a = math.exp(-2.0 * math.pi * float(bandwidth_hz) * dt)
+    g = f.copy()
+    g[1:] = (f[1:] - a * f[:-1]) / (1.0 - a)
+    return g
+
+
+def recoil_se_stiffness(releases: list[tuple[Trace, dict]], bandwidth_hz: float | None = None, degree: int = 4,
+                        skip_s: float = 5e-4, extra_s: float = 0.01, _jackknife: bool = True) -> dict:
+    """Series-elastic constant k3 (N/mm^2) from the recoil oscillation of shortening quick releases (issue 13;
+    beyond the thesis, which reads k3 from the step L1 - L2, eq 3.7).
+
+    After the switch the lever and the series-elastic spring ring for ~10 ms. The contractile element, massless and
+    damped by its force-velocity relation, cannot follow that oscillation, so over the window
+    [t_step + ``skip_s``, t_slow + ``extra_s``] the length is L(t) = l_CE(t) + sqrt(F(t) / k3) (eq 3.11,
+    F = k3 L_SE^2) with l_CE a smooth curve (a polynomial of ``degree`` per release). k3 is the one common
+    coefficient of sqrt F in a pooled least-squares fit over all ``releases`` ((trace, analyse_release result)
+    pairs); the force is first deconvolved with the transducer's first-order ``bandwidth_hz``. The step's CE
+    shortening during the recoil (which makes the thesis's k3 low) never enters. Returns k3, its standard
+    error (from the fit; ``k3_se_jackknife`` over releases where there are three or more) and the number of
+    releases and samples."""
+    cols, ys, blocks = [], [], []
+    for k, (tr, r) in enumerate(releases):
+        m = (tr.time_s >= r["t_step_s"] + skip_s) & (tr.time_s < r["t_slow_s"] + extra_s)
+        if m.sum() < degree + 3:
+            continue
+        g = deconvolve_first_order(tr.force_mN, tr.dt, bandwidth_hz)[m]
+        tt = tr.time_s[m] - r["release_s"]
+        blocks.append(np.column_stack([tt**j for j in range(degree + 1)]))
+        cols.append(np.sqrt(np.clip(g, 0.0, None)))
+        ys.append(tr.length_mm[m])
+    out = dict(k3=math.nan, k3_se=math.nan, k3_se_jackknife=math.nan, n_releases=len(blocks),
+               n_samples=int(sum(len(y) for y in ys)))
+    if not blocks:
+        return out
+    n = out["n_samples"]
+    p = sum(b.shape[1] for b in blocks) + 1
+    X = np.zeros((n, p))
+    r0 = c0 = 0
+    for b in blocks:
+        X[r0:r0 + b.shape[0], c0:c0 + b.shape[1]] = b
+        r0 += b.shape[0]
+        c0 += b.shape[1]
+    X[:, -1] = np.concatenate(cols)
+    y = np.concatenate(ys)
+    coef, *_ = np.linalg.lstsq(X, y, rcond=None)
+    slope = float(coef[-1])  # mm / sqrt(mN) = 1 / sqrt(k)
+    if not slope > 0:
+        return out
+    res = y - X @ coef
+    s2 = float(res @ res) / max(n - p, 1)
+    try:
+        se_slope = math.sqrt(s2 * float(np.linalg.inv(X.T @ X)[-1, -1]))
+    except np.linalg.LinAlgError:
+        se_slope = math.nan
+    k = 1.0 / slope**2 / 1e3  # eq 3.4: mN/mm^2 -> N/mm^2
+    out.update(k3=k, k3_se=2.0 * k * se_slope / slope)
+    if _jackknife and len(releases) >= 3:
+        # leave-one-release-out jackknife: the residuals within a release are correlated (the CE curve's
+        # truncation, the ripple of an unfused tetanus), so the sample-based error above is too small
+        ks = []
+        for j in range(len(releases)):
+            kj = recoil_se_stiffness([x for i, x in enumerate(releases) if i != j], bandwidth_hz, degree, skip_s,
+                                     extra_s, _jackknife=False)["k3"]
+            if math.isfinite(kj):
+                ks.append(kj)
+        ks = np.asarray(ks)
+        if ks.size >= 3:
+            out["k3_se_jackknife"] = float(math.sqrt((ks.size - 1) / ks.size * np.sum((ks - ks.mean()) ** 2)))
+    return out

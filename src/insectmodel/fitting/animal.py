@@ -98,6 +98,13 @@ class Design:
     qr_f2: np.ndarray
     qr_step: np.ndarray
     qr_v: np.ndarray
+    # forces of the series-elastic fits (eqs 3.7/3.9) where they differ from qr_f1/qr_f2 (the corrected
+    # estimators of fitting.corrected rescale the force-velocity forces for fatigue, never the spring's)
+    se_f1: np.ndarray | None = None
+    se_f2: np.ndarray | None = None
+
+    def se_forces(self) -> tuple[np.ndarray, np.ndarray]:
+        return (self.qr_f1 if self.se_f1 is None else self.se_f1, self.qr_f2 if self.se_f2 is None else self.se_f2)
 
     @classmethod
     def from_points(cls, pts: pd.DataFrame) -> "Design":
@@ -138,7 +145,7 @@ def fit_chain(d: Design, k3_source: str = "analytic", use_cvxpy: bool = True, c_
         P.update(res["passive"].params)
 
     try:
-        ana, lin = fit_series_elastic(d.qr_step, d.qr_f1, d.qr_f2, use_cvxpy=use_cvxpy)
+        ana, lin = fit_series_elastic(d.qr_step, *d.se_forces(), use_cvxpy=use_cvxpy)
     except FitFailed as exc:
         ana = FitResult("series_elastic_analytic", "failed", str(exc))
         lin = FitResult("series_elastic_linear", "failed", str(exc))
@@ -279,8 +286,9 @@ def bootstrap_chain(d: Design, chain: ChainFit, settings: FitSettings, animal: s
     se_idx = np.zeros(0, dtype=int)
     se_r = np.zeros(1)
     if lin.ok:
+        se_f1, se_f2 = d.se_forces()
         with np.errstate(invalid="ignore"):
-            dsq = np.sqrt(d.qr_f1) - np.sqrt(d.qr_f2)
+            dsq = np.sqrt(se_f1) - np.sqrt(se_f2)
             se_idx = np.flatnonzero(np.isfinite(dsq) & (dsq > 0) & np.isfinite(d.qr_step) & (d.qr_step > 0))
         se_hat[se_idx] = dsq[se_idx] / lin.extra["slope"]  # eq 3.9
         se_r = _scaled_residuals(d.qr_step[se_idx], se_hat[se_idx], 1)
@@ -329,12 +337,17 @@ class AnimalFit:
         return parameters_from_table(self.parameters, f"fit of animal {self.animal}")
 
 
-def fit_animal(points: pd.DataFrame, animal: str, settings: FitSettings | None = None) -> AnimalFit:
+def fit_animal(points: pd.DataFrame, animal: str, settings: FitSettings | None = None,
+               design: Design | None = None, bootstrap=None) -> AnimalFit:
+    """The thesis's chain on ``points``; ``design`` replaces the arrays read from them (the corrected
+    estimators of :mod:`insectmodel.fitting.corrected`), ``bootstrap(d, chain, settings, animal)`` the residual
+    bootstrap (default :func:`bootstrap_chain`)."""
     settings = settings or FitSettings()
-    d = Design.from_points(points)
+    d = Design.from_points(points) if design is None else design
     chain = fit_chain(d, settings.k3_source, c_neg_min=settings.c_neg_min,
                       lengthening_reference=settings.lengthening_reference)
-    reps = bootstrap_chain(d, chain, settings, animal) if settings.bootstrap_replicates > 0 else None
+    boot = bootstrap_chain if bootstrap is None else bootstrap
+    reps = boot(d, chain, settings, animal) if settings.bootstrap_replicates > 0 else None
     alpha = (1.0 - settings.ci_level) / 2.0
     rows = []
     for k in PARAMETER_NAMES:

@@ -238,12 +238,40 @@ def fig_3_12_r2(quality: Mapping[str, pd.DataFrame], example_animal: str) -> pd.
 # recovery against the virtual lab
 
 
+# The procedure step behind each parameter's bias against the generating value (issue 13). The sizes are measured,
+# per animal, in the recovery table (bias_procedure_rel = ideal fit vs input: the thesis's procedure and the
+# session fatigue, which the noise-free regeneration keeps; rel_error_vs_ideal = noise) and, split further into
+# procedure/model, fatigue and noise on fatigue-free twins, by benchmarks/check_corrected.py (docs/errata.md
+# "Corrected estimators").
+BIAS_CAUSES = {
+    "k1": "passive read-outs (eq 3.1): one steady force per length read 40-100 s into the hold of a still relaxing "
+          "viscoelastic element with the preparation's slow fluctuation; sub-mN forces at the short lengths carry "
+          "the sensor's drift of the minutes-long trial (corrected: force-length pre-stimulus forces)",
+    "k2": "passive read-outs (eq 3.1), as k1 (k1 and k2 are fitted together and strongly correlated)",
+    "k3": "series elasticity read from the release step L1 - L2 (eq 3.7): the CE's shortening while the lever "
+          "recoils, faster than the slow phase's back-extrapolated line assumes, is counted as SE extension, so k3 "
+          "is low (corrected: k3 from the recoil oscillation)",
+    "Fmax": "Gompertz (eq 3.25) extrapolated from activations <= 0.5 to 1; session fatigue of the trains lowers it "
+            "(corrected: forces divided by the session-order trend)",
+    "A": "Gompertz shape from the twitch and four train levels; fatigue grows along the train order and steepens it",
+    "B": "Gompertz half-activation; as A",
+    "curv_hyp": "force-length (eqs 3.27-3.29) normalised by the Gompertz Fmax, the virtual lab's force-activation vs "
+                "force-length reconciliation, and the force-length trials' fatigue",
+    "vmax_inf": "eq 3.34 with c_pos fixed and eq 3.35 over three levels; forces of fatigued releases relative to "
+                "the fresh Fmax",
+    "v0": "eq 3.33 from two lengthening releases (two points, two parameters), after most of the session's fatigue",
+    "c_neg": "eq 3.33 from two lengthening releases: the velocity ratio barely depends on c_neg (ill-conditioned)",
+}
+
+
 def recovery_table(recovered: Mapping[str, pd.DataFrame], ideal: Mapping[str, pd.DataFrame],
-                   truth: Mapping[str, Mapping[str, float]]) -> pd.DataFrame:
+                   truth: Mapping[str, Mapping[str, float]],
+                   corrected: Mapping[str, pd.DataFrame] | None = None) -> pd.DataFrame:
     """One row per animal and parameter: the virtual lab's input value, the ideal-fit value (this
     pipeline on the noise-free regeneration), the recovered value, its relative error against the
     ideal fit, the bootstrap interval, whether it covers the ideal-fit and the input value, and its
-    width relative to the value."""
+    width relative to the value; the bias of the ideal fit against the input (the procedure's, with the
+    session fatigue) and its cause; with ``corrected`` the corrected estimate, its interval and errors."""
     rows = []
     for animal in sorted(recovered):
         rec = recovered[animal].set_index("parameter")
@@ -262,7 +290,18 @@ def recovery_table(recovered: Mapping[str, pd.DataFrame], ideal: Mapping[str, pd
                              ci_low=lo, ci_high=hi,
                              ideal_in_ci=bool(lo <= iv <= hi) if math.isfinite(iv) and math.isfinite(lo) else False,
                              input_in_ci=bool(lo <= tv <= hi) if math.isfinite(tv) and math.isfinite(lo) else False,
-                             ci_width_rel=(hi - lo) / abs(v) if math.isfinite(hi) and v != 0 else math.nan))
+                             ci_width_rel=(hi - lo) / abs(v) if math.isfinite(hi) and v != 0 else math.nan,
+                             bias_procedure_rel=(iv - tv) / abs(tv) if math.isfinite(tv) and tv != 0 else math.nan))
+            if corrected is not None:
+                cor = corrected[animal].set_index("parameter") if animal in corrected else None
+                cv, clo, chi = ((float(cor.loc[k, c]) if cor is not None and k in cor.index else math.nan)
+                                for c in ("value", "ci_low", "ci_high"))
+                rows[-1].update(corrected_value=cv, corrected_ci_low=clo, corrected_ci_high=chi,
+                                corrected_rel_error_vs_input=(cv - tv) / abs(tv)
+                                if math.isfinite(tv) and tv != 0 else math.nan,
+                                corrected_input_in_ci=bool(clo <= tv <= chi)
+                                if math.isfinite(tv) and math.isfinite(clo) else False)
+            rows[-1]["cause"] = BIAS_CAUSES.get(k, "")
     return pd.DataFrame(rows)
 
 
@@ -281,6 +320,14 @@ def recovery_summary(rec: pd.DataFrame) -> pd.DataFrame:
                          if g["ideal_value"].notna().any() else math.nan,
                          coverage_input=float(g.loc[g["recovered_value"].notna(), "input_in_ci"].mean())
                          if g["recovered_value"].notna().any() else math.nan,
-                         median_ci_width_rel=float(g["ci_width_rel"].median())))
+                         median_ci_width_rel=float(g["ci_width_rel"].median()),
+                         **({"median_bias_procedure_rel": float(g["bias_procedure_rel"].median())}
+                            if "bias_procedure_rel" in g else {}),
+                         **({"median_abs_corrected_error_vs_input": float(g["corrected_rel_error_vs_input"].abs().median()),
+                             "coverage_input_corrected": float(g.loc[g["corrected_value"].notna(),
+                                                                     "corrected_input_in_ci"].mean())
+                             if g["corrected_value"].notna().any() else math.nan}
+                            if "corrected_value" in g else {}),
+                         cause=BIAS_CAUSES.get(k, "") if k != "all" else ""))
     order = {k: i for i, k in enumerate([*TABLE_4_1_COLUMNS, "all"])}
     return pd.DataFrame(rows).sort_values("parameter", key=lambda s: s.map(order)).reset_index(drop=True)
