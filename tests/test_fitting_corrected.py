@@ -181,3 +181,44 @@ def test_drift_robust_passive_points_are_refused_when_they_cover_fewer_lengths_t
              ("force_length", "T08", dict(length_mm=1.4, passive_mN=1.3, force_mN=30.0, activation=0.2))]
     passive, note = drift_robust_passive(_points(rows=rows))
     assert passive is None and "only 2 force-length lengths for 4 passive read-outs" in note
+
+
+# ---- one recording end to end ----------------------------------------------------------------
+
+
+def test_corrected_fit_of_a_recording_has_the_thesis_tables_layout_and_never_reads_ground_truth(tmp_path):
+    from conftest import REPO
+    from insectmodel.extraction.animal import extract_animal
+    from insectmodel.fitting.animal import FitSettings, fit_animal
+    from insectmodel.fitting.corrected import fit_animal_corrected, write_corrected
+
+    import insectmodel.fitting.corrected as corrected_module
+
+    src = open(corrected_module.__file__).read()
+    assert "virtual_lab" not in src.split('"""', 2)[2] and "ground_truth" not in src.split('"""', 2)[2]
+    folder = REPO / ".test" / "raw_data" / "A"
+    ex = extract_animal(folder, keep_traces=False)
+    fs = FitSettings(bootstrap_replicates=10)
+    thesis = fit_animal(ex.points, "A", fs)
+    fit, corr = fit_animal_corrected(ex.points, ex.fatigue, folder, "A", fs)
+    assert list(fit.parameters.columns) == list(thesis.parameters.columns)
+    assert list(fit.parameters["parameter"]) == list(thesis.parameters["parameter"])
+    items = corr.set_index("item")
+    phi = float(items.loc["fatigue_phi", "value"])
+    assert 0.0 < phi < 0.3  # the recording's session fatigue (virtual lab draws 0.05-0.15)
+    k3 = float(corr.loc[corr["item"] == "k3_recoil", "value"].iloc[0])
+    # the check (not the analysis) reads the generating value: the recoil k3 is close, the step's k3 is not
+    import yaml
+
+    k3_true = yaml.safe_load((REPO / ".test" / "ground_truth" / "A.yaml").read_text())["input"]["hill"]["k3"]
+    k3_thesis = float(thesis.parameters.set_index("parameter").loc["k3", "value"])
+    assert abs(k3 / k3_true - 1) < 0.03 and abs(k3_thesis / k3_true - 1) > 0.1
+    assert float(fit.parameters.set_index("parameter").loc["k3", "value"]) == pytest.approx(k3, rel=1e-6)
+    # .test records three force-length lengths for four passive read-outs: the thesis's passive points are kept
+    assert corr["note"].str.contains("force-length lengths for 4 passive read-outs").any()
+    p = fit.parameters.set_index("parameter")
+    assert p.loc["k1", "value"] == thesis.parameters.set_index("parameter").loc["k1", "value"]
+    fin = p[p["value"].notna()]
+    assert fin["ci_low"].notna().all() and (fin["ci_low"] <= fin["ci_high"]).all()
+    out = write_corrected(fit, corr, tmp_path)
+    assert out["parameters"].name == "parameters_corrected.tsv" and out["corrections"].is_file()

@@ -58,6 +58,7 @@ from insectmodel.rawdata import RawDataError, read_animal
 ESTIMATORS = ("thesis", "corrected")
 PARAMETER_FILES = {"thesis": "parameters.tsv", "corrected": "parameters_corrected.tsv"}
 CORRECTION_COLUMNS = ("item", "trial_id", "value", "unit", "note")
+LENGTH_GROUP_MM = 0.02  # the protocol's lengths are >= 0.1 mm apart
 
 
 @dataclass(frozen=True)
@@ -172,14 +173,15 @@ class Corrections:
     notes: list[str]
 
 
-def _trial_pulses(animal) -> dict[str, int]:
+def _trial_pulses(animal, notes: list[str]) -> dict[str, int]:
     out = {}
     for tid in animal.trials["trial_id"].astype(str):
         try:
             out[tid] = int(len(animal.stimulus_times(tid)))
         except (RawDataError, ValueError, KeyError) as exc:
-            raise ValueError(f"{animal.folder}: trial {tid}: cannot count its stimulus pulses for the fatigue "
-                             f"dose ({exc})") from exc
+            notes.append(f"{animal.folder}: trial {tid}: stimulus pulses not countable ({exc}); counted as 0 in "
+                         "the fatigue dose")
+            out[tid] = 0
     return out
 
 
@@ -193,8 +195,8 @@ def estimate_corrections(points: pd.DataFrame, fatigue: pd.DataFrame, folder: Pa
     trials = animal.trials.copy()
     trials["trial_id"] = trials["trial_id"].astype(str)
     order = dict(zip(trials["trial_id"], trials["order"].astype(int)))
-    dose = session_dose(_trial_pulses(animal), order)
-    notes = []
+    notes: list[str] = []
+    dose = session_dose(_trial_pulses(animal, notes), order)
 
     # fatigue trend from the measurements read at the release time (0.7 s after onset)
     fat = fatigue[fatigue["measure"].isin([MEASURE_AT_RELEASE_TIME, MEASURE_BEFORE_RELEASE])]
@@ -259,7 +261,8 @@ def estimate_corrections(points: pd.DataFrame, fatigue: pd.DataFrame, folder: Pa
 
 
 def drift_robust_passive(points: pd.DataFrame) -> tuple[pd.DataFrame | None, str]:
-    """Passive points robust to the drift of the minutes-long passive trial: per length (rounded to 1 um) the
+    """Passive points robust to the drift of the minutes-long passive trial: per length (lengths closer than
+    ``LENGTH_GROUP_MM`` are one: the lever's read length scatters by a few um between trials) the
     median pre-stimulus force of the force-length trials (each seconds long and zeroed on its own), with half the
     range between them as their spread; None (and why) unless they cover at least as many lengths as the passive
     read-outs and at least three."""
@@ -268,10 +271,14 @@ def drift_robust_passive(points: pd.DataFrame) -> tuple[pd.DataFrame | None, str
     n_pas = int(len(used(points, "passive")))
     if not len(fl):
         return None, "no force-length pre-stimulus forces: the thesis's passive read-outs kept"
-    lg = fl.assign(L=fl["length_mm"].astype(float).round(3)).groupby("L")["passive_mN"]
-    med = lg.median()
-    passive = pd.DataFrame({"length_mm": med.index.to_numpy(float), "force_mN": med.to_numpy(float),
-                            "spread_mN": (lg.max() - lg.min()).to_numpy(float) / 2.0})
+    L = fl["length_mm"].to_numpy(float)
+    order = np.argsort(L, kind="mergesort")
+    grp = np.empty(L.size, int)
+    grp[order] = np.cumsum(np.r_[0, np.diff(L[order]) > LENGTH_GROUP_MM])  # one group per protocol length
+    g = fl.assign(group=grp, L=L).groupby("group")
+    passive = pd.DataFrame({"length_mm": g["L"].mean().to_numpy(float),
+                            "force_mN": g["passive_mN"].median().to_numpy(float),
+                            "spread_mN": (g["passive_mN"].max() - g["passive_mN"].min()).to_numpy(float) / 2.0})
     if len(passive) < max(n_pas, 3):
         return None, (f"only {len(passive)} force-length lengths for {n_pas} passive read-outs: the thesis's "
                       "passive read-outs kept")

@@ -305,8 +305,11 @@ class AnimalSection:
 ANIMAL_SECTIONS: tuple[AnimalSection, ...] = (
     AnimalSection("extraction", "Extraction diagnostics", "fits", ("extraction/{animal}",),
                   ("extraction/{animal}/points.tsv",)),
-    AnimalSection("fits", "Fits with R² and confidence intervals", "fits", ("fits/{animal}",),
-                  ("fits/{animal}/parameters.tsv", "fits/{animal}/quality.tsv")),
+    # the thesis's procedure (parameters.tsv) and the corrected estimators of issue 13 (parameters_corrected.tsv,
+    # corrections.tsv) side by side
+    AnimalSection("fits", "Fits with R² and confidence intervals (thesis procedure and corrected estimators)", "fits",
+                  ("fits/{animal}",), ("fits/{animal}/parameters.tsv", "fits/{animal}/quality.tsv",
+                                       "fits/{animal}/parameters_corrected.tsv")),
     AnimalSection("kinetics", "Twitch and tetanus kinetics (interpolated and workloopR-compatible)", "fits",
                   ("kinetics/{animal}",), ("kinetics/{animal}/kinetics.tsv",)),
     AnimalSection("simulation", "Simulation traces against the recording", "simulation", ("simulation/{animal}",),
