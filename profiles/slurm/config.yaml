@@ -32,6 +32,7 @@ groups:
   validate_animal: animal_validation
   extract_animal: per_animal
   fit_animal: per_animal
+  fit_animal_corrected: per_animal
   virtual_lab_ideal_animal: per_animal
   ideal_fit_animal: per_animal
   report_animal_traces: per_animal
@@ -52,6 +53,7 @@ set-threads:
   chapter_4_figures: 1
   extract_animal: 1
   fit_animal: 1
+  fit_animal_corrected: 1
   hill_stepping_animal: 1
   hill_stepping_linear: 1
   hill_stepping_population: 1
@@ -86,6 +88,7 @@ set-resources:
   chapter_4_figures: {mem_mb: 700, runtime: 5}
   extract_animal: {mem_mb: 600, runtime: 5}
   fit_animal: {mem_mb: 600, runtime: 5}
+  fit_animal_corrected: {mem_mb: 600, runtime: 9}
   hill_stepping_animal: {mem_mb: 900, runtime: 5}
   hill_stepping_linear: {mem_mb: 700, runtime: 5}
   hill_stepping_population: {mem_mb: 900, runtime: 5}

@@ -270,29 +270,35 @@ def deconvolve_first_order(force: np.ndarray, dt: float, bandwidth_hz: float | N
 
 
 def recoil_se_stiffness(releases: list[tuple[Trace, dict]], bandwidth_hz: float | None = None, degree: int = 4,
-                        skip_s: float = 5e-4, extra_s: float = 0.01, _jackknife: bool = True) -> dict:
+                        skip_s: float = 5e-4, extra_s: float = 0.01, smooth_samples: int = 5,
+                        _jackknife: bool = True) -> dict:
     """Series-elastic constant k3 (N/mm^2) from the recoil oscillation of shortening quick releases (issue 13;
     beyond the thesis, which reads k3 from the step L1 - L2, eq 3.7).
 
     After the switch the lever and the series-elastic spring ring for ~10 ms. The contractile element, massless and
     damped by its force-velocity relation, cannot follow that oscillation, so over the window
     [t_step + ``skip_s``, t_slow + ``extra_s``] the length is L(t) = l_CE(t) + sqrt(F(t) / k3) (eq 3.11,
-    F = k3 L_SE^2) with l_CE a smooth curve (a polynomial of ``degree`` per release). k3 is the one common
-    coefficient of sqrt F in a pooled least-squares fit over all ``releases`` ((trace, analyse_release result)
-    pairs); the force is first deconvolved with the transducer's first-order ``bandwidth_hz``. The step's CE
-    shortening during the recoil (which makes the thesis's k3 low) never enters. Returns k3, its standard
+    F = k3 L_SE^2) with l_CE a smooth curve (a polynomial of ``degree`` per release) plus the CE's response to the
+    force oscillation, linearised: -b * integral of F dt (b = -dv_CE/dF of the release, fitted). k3 is the one
+    common coefficient of sqrt F in a pooled least-squares fit over all ``releases`` ((trace, analyse_release
+    result) pairs); the force is first deconvolved with the transducer's first-order ``bandwidth_hz``, then
+    sqrt F and L both smoothed by the same centred ``smooth_samples`` moving average (linear, so the relation
+    holds for the smoothed signals; it lowers the deconvolved force's noise, which as an error in the regressor
+    would bias k3 up). The step's CE shortening during the recoil (which makes the thesis's k3 low) never
+    enters. Returns k3, its standard
     error (from the fit; ``k3_se_jackknife`` over releases where there are three or more) and the number of
     releases and samples."""
     cols, ys, blocks = [], [], []
     for k, (tr, r) in enumerate(releases):
         m = (tr.time_s >= r["t_step_s"] + skip_s) & (tr.time_s < r["t_slow_s"] + extra_s)
-        if m.sum() < degree + 3:
+        if m.sum() < degree + 4:
             continue
-        g = deconvolve_first_order(tr.force_mN, tr.dt, bandwidth_hz)[m]
+        g = deconvolve_first_order(tr.force_mN, tr.dt, bandwidth_hz)
+        h = moving_average(np.sqrt(np.clip(g, 0.0, None)), smooth_samples)
         tt = tr.time_s[m] - r["release_s"]
-        blocks.append(np.column_stack([tt**j for j in range(degree + 1)]))
-        cols.append(np.sqrt(np.clip(g, 0.0, None)))
-        ys.append(tr.length_mm[m])
+        blocks.append(np.column_stack([tt**j for j in range(degree + 1)] + [np.cumsum(g[m]) * tr.dt]))
+        cols.append(h[m])
+        ys.append(moving_average(tr.length_mm, smooth_samples)[m])
     out = dict(k3=math.nan, k3_se=math.nan, k3_se_jackknife=math.nan, n_releases=len(blocks),
                n_samples=int(sum(len(y) for y in ys)))
     if not blocks:
@@ -325,7 +331,7 @@ def recoil_se_stiffness(releases: list[tuple[Trace, dict]], bandwidth_hz: float 
         ks = []
         for j in range(len(releases)):
             kj = recoil_se_stiffness([x for i, x in enumerate(releases) if i != j], bandwidth_hz, degree, skip_s,
-                                     extra_s, _jackknife=False)["k3"]
+                                     extra_s, smooth_samples, _jackknife=False)["k3"]
             if math.isfinite(kj):
                 ks.append(kj)
         ks = np.asarray(ks)
