@@ -145,13 +145,13 @@ fits:
   c_neg_min: -20.0                   # lower bound of c_neg in the eq 3.33 fit (thesis range -1.26..-1.68)
   lengthening_reference: release_f1  # eq 3.33 counter-force relative to F1 before each release, or gompertz (F_A); errata "Eq 3.33 revisited"
   # issue 13: which per-animal table chapters 4 and 5 read: thesis (parameters.tsv, the thesis's procedure) or
-  # corrected (parameters_corrected.tsv: session fatigue, recoil-free k3, drift-robust passive points, intervals
-  # with the corrections' uncertainty; insectmodel.fitting.corrected, docs/errata.md "Corrected estimators")
+  # corrected (parameters_corrected.tsv: session fatigue, recoil-free k3, intervals with the corrections'
+  # uncertainty; insectmodel.fitting.corrected, docs/errata.md "Corrected estimators")
   estimator: thesis
   corrected:
     fatigue: true                    # active forces divided by 1 - phi x (x: share of the session's pulses so far)
     recoil: true                     # k3 from the recoil oscillation instead of the step L1 - L2
-    passive_drift: true              # passive points from the force-length trials' pre-stimulus forces
+    passive_drift: false             # true: passive points from the force-length trials' pre-stimulus forces (biased, errata)
     force_bandwidth_hz: 800          # first-order force transducer bandwidth (instrument property; null = none)
     force_bandwidth_rel_sd: 0.05     # its relative uncertainty (enters the intervals)
     ce_degree: 4                     # polynomial degree of the CE length in the recoil window

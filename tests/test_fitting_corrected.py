@@ -200,7 +200,7 @@ def test_corrected_fit_of_a_recording_has_the_thesis_tables_layout_and_never_rea
     ex = extract_animal(folder, keep_traces=False)
     fs = FitSettings(bootstrap_replicates=10)
     thesis = fit_animal(ex.points, "A", fs)
-    fit, corr = fit_animal_corrected(ex.points, ex.fatigue, folder, "A", fs)
+    fit, corr = fit_animal_corrected(ex.points, ex.fatigue, folder, "A", fs, cs=CorrectionSettings(passive_drift=True))
     assert list(fit.parameters.columns) == list(thesis.parameters.columns)
     assert list(fit.parameters["parameter"]) == list(thesis.parameters["parameter"])
     items = corr.set_index("item")

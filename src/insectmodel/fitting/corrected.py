@@ -17,9 +17,12 @@ estimated from the recording itself, without any knowledge of the generating mus
    curve per release), with the force deconvolved by the transducer's bandwidth (``force_bandwidth_hz``, an
    instrument property the experimenter must supply); each shortening release's step is replaced by the step that
    k3 implies for its F1, F2 (eq 3.6), so eqs 3.7/3.9 return it.
-3. **Passive drift** (k1, k2): the passive stretch trial lasts minutes and its sensor drifts; the force-length
-   trials hold the same four lengths, each trial zeroed on its own and seconds long. The corrected passive points are
-   their pre-stimulus forces (median per length) when every length has one; else the thesis's read-outs.
+3. **Passive drift** (k1, k2; opt-in, off by default): the passive stretch trial lasts minutes and its sensor
+   drifts; the force-length trials hold the same four lengths, each trial zeroed on its own and seconds long. With
+   ``passive_drift`` the passive points are their pre-stimulus forces (median per length) when every length has one.
+   Measured on the virtual lab this is not better: those forces are read 30 s into a hold that follows
+   contractions (a viscoelastic element slackened by the shortening), not 40-100 s after a stretch, and bias k1/k2
+   more than the drift does (docs/errata.md "Corrected estimators"); so the thesis's read-outs stay the default.
 
 Intervals: the residual bootstrap of the thesis's chain (noise) on the corrected points, each replicate shifted by
 one draw of the corrections' own uncertainty (phi from its regression standard error; the recoil correction scaled
@@ -65,7 +68,7 @@ LENGTH_GROUP_MM = 0.02  # the protocol's lengths are >= 0.1 mm apart
 class CorrectionSettings:
     fatigue: bool = True
     recoil: bool = True
-    passive_drift: bool = True
+    passive_drift: bool = False  # opt-in: biased by the viscoelastic state (docs/errata.md)
     force_bandwidth_hz: float | None = 800.0  # first-order force transducer bandwidth (None: not deconvolved)
     force_bandwidth_rel_sd: float = 0.05  # its relative uncertainty
     ce_degree: int = 4  # polynomial degree of the CE length during the recoil window
@@ -79,7 +82,7 @@ class CorrectionSettings:
             raise ValueError(f"fits.corrected: unknown key(s) {', '.join(unknown)}; known: {', '.join(sorted(keys))}")
         bw = cfg.get("force_bandwidth_hz", 800.0)
         s = cls(fatigue=bool(cfg.get("fatigue", True)), recoil=bool(cfg.get("recoil", True)),
-                passive_drift=bool(cfg.get("passive_drift", True)),
+                passive_drift=bool(cfg.get("passive_drift", False)),
                 force_bandwidth_hz=None if bw is None else float(bw),
                 force_bandwidth_rel_sd=float(cfg.get("force_bandwidth_rel_sd", 0.05)),
                 ce_degree=int(cfg.get("ce_degree", 4)))
