@@ -57,7 +57,11 @@ def main(argv=None) -> int:
     ap.add_argument("--scratch", required=True)
     ap.add_argument("--animals", nargs="*", default=None)
     ap.add_argument("--replicates", type=int, default=200)
+    ap.add_argument("--summarise-only", action="store_true",
+                    help="no fits: summarise <scratch>/check/estimates.tsv of an earlier run")
     a = ap.parse_args(argv)
+    if a.summarise_only:
+        return summarise(pd.read_csv(Path(a.scratch) / "check" / "estimates.tsv", sep="\t"), Path(a.scratch) / "check")
     cfg = _cfg()
     scratch = Path(a.scratch)
     ext = ExtractionSettings.from_config(cfg["extraction"])
@@ -95,16 +99,60 @@ def main(argv=None) -> int:
     out = scratch / "check"
     out.mkdir(parents=True, exist_ok=True)
     df.to_csv(out / "estimates.tsv", sep="\t", index=False, float_format="%.6g")
+    return summarise(df, out)
+
+
+def decomposition(df: pd.DataFrame) -> pd.DataFrame:
+    """Per parameter (median and range over the animals) the thesis's error against the generating value split into
+    procedure/model (clean twin's fit vs generating), session fatigue (ideal vs clean) and noise (noisy vs ideal),
+    and the corrected estimate's error and interval coverage against the generating value."""
+    t = df[df.estimator == "thesis"].set_index(["animal", "parameter"])
+    c = df[df.estimator == "corrected"].set_index(["animal", "parameter"])
+    parts = pd.DataFrame({
+        "procedure_model": (t.clean_thesis - t.generating) / t.generating.abs(),
+        "fatigue": (t.ideal_thesis - t.clean_thesis) / t.clean_thesis.abs(),
+        "noise": (t.value - t.ideal_thesis) / t.ideal_thesis.abs(),
+        "thesis_vs_generating": (t.value - t.generating) / t.generating.abs(),
+        "corrected_vs_generating": (c.value - c.generating) / c.generating.abs(),
+        "thesis_covers_generating": ((t.ci_low <= t.generating) & (t.generating <= t.ci_high)).astype(float),
+        "corrected_covers_generating": ((c.ci_low <= c.generating) & (c.generating <= c.ci_high)).astype(float),
+    })
+    rows = []
+    for k, g in parts.groupby(level="parameter", sort=False):
+        r = {"parameter": k, "n": len(g)}
+        for col in parts.columns:
+            if col.endswith("generating") and "covers" in col:
+                r[col] = g[col].mean()
+            else:
+                r[f"{col}_median"] = g[col].median()
+                r[f"{col}_min"] = g[col].min()
+                r[f"{col}_max"] = g[col].max()
+        rows.append(r)
+    return pd.DataFrame(rows)
+
+
+def summarise(df: pd.DataFrame, out: Path) -> int:
+    if df["ideal_thesis"].notna().any():
+        dec = decomposition(df)
+        dec.to_csv(out / "decomposition.tsv", sep="\t", index=False, float_format="%.4g")
+        cols = ["parameter", "procedure_model_median", "fatigue_median", "noise_median", "thesis_vs_generating_median",
+                "corrected_vs_generating_median", "thesis_covers_generating", "corrected_covers_generating"]
+        with pd.option_context("display.width", 250):
+            print(dec[cols].to_string(index=False, float_format=lambda x: f"{x:+.4f}"))
     summ = []
     for (est, k), g in df.groupby(["estimator", "parameter"], sort=False):
         e = g["rel_error"].abs()
         summ.append(dict(estimator=est, parameter=k, n=len(g), median_abs_rel_error=e.median(),
                          max_abs_rel_error=e.max(), worst_animal=g.loc[e.idxmax(), "animal"],
                          coverage=g["covered"].mean()))
-    for est, g in df[df.parameter.isin(CHECKED)].groupby("estimator", sort=False):
-        e = g["rel_error"].abs()
-        summ.append(dict(estimator=est, parameter="checked six", n=len(g), median_abs_rel_error=e.median(),
-                         max_abs_rel_error=e.max(), worst_animal="", coverage=g["covered"].mean()))
+    six = df[df.parameter.isin(CHECKED)]
+    for label, sel in (("checked six", six), ("checked six, A-J", six[~six.animal.str.startswith("X")]),
+                       ("checked six, extra X", six[six.animal.str.startswith("X")])):
+        for est, g in sel.groupby("estimator", sort=False):
+            e = g["rel_error"].abs()
+            summ.append(dict(estimator=est, parameter=label, n=len(g), median_abs_rel_error=e.median(),
+                             max_abs_rel_error=e.max(), worst_animal=g.loc[e.idxmax(), "animal"],
+                             coverage=g["covered"].mean()))
     s = pd.DataFrame(summ)
     s.to_csv(out / "summary.tsv", sep="\t", index=False, float_format="%.4g")
     with pd.option_context("display.width", 200):
