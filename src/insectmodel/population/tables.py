@@ -251,9 +251,11 @@ BIAS_CAUSES = {
     "k3": "series elasticity read from the release step L1 - L2 (eq 3.7): the CE's shortening while the lever "
           "recoils, faster than the slow phase's back-extrapolated line assumes, is counted as SE extension, so k3 "
           "is low (corrected: k3 from the recoil oscillation)",
-    "Fmax": "Gompertz (eq 3.25) extrapolated from activations <= 0.5 to 1; session fatigue of the trains lowers it "
-            "(corrected: forces divided by the session-order trend)",
-    "A": "Gompertz shape from the twitch and four train levels; fatigue grows along the train order and steepens it",
+    "Fmax": "Gompertz (eq 3.25) on activation = frequency / 200 Hz (section 3.3.3), which a 1-s train does not reach "
+            "(forces below the generating curve at every level), extrapolated from activations <= 0.5 to 1; session "
+            "fatigue of the trains lowers it (corrected: forces divided by the session-order trend)",
+    "A": "Gompertz shape on the assumed activations (trains below their steady force, the twitch above its assumed "
+         "0.005); fatigue grows along the train order",
     "B": "Gompertz half-activation; as A",
     "curv_hyp": "force-length (eqs 3.27-3.29) normalised by the Gompertz Fmax, the virtual lab's force-activation vs "
                 "force-length reconciliation, and the force-length trials' fatigue",
