@@ -213,3 +213,43 @@ def test_bad_ground_model_is_rejected():
         body.build_mjcf(params=body.model_params({"ground": {"model": "ice"}}))
     with pytest.raises(ValueError, match="ground.mass_kg"):
         body.build_mjcf(params=body.model_params({"ground": {"mass_kg": 0.0}}))
+
+
+def test_hind_leg_steps_on_the_tread_plate_within_its_joint_ranges(short_runs):
+    """Issue 14: the hind leg (tread-plate, trunk on the holder) takes the normal loop of Table 2.12
+    with every stance ended by PEP, reaches no joint limit, keeps the tarsus below the hip throughout
+    stance and keeps the tarsal distance within a few mm in stance (section 2.4.4, Fig 2.5)."""
+    c = "hind_forward"
+    p = body.model_params(SECTION.get("model") or {}, c)
+    assert p["ground"]["model"] == "tread_plate" and p["trunk"]["held"] is True
+    res = short_runs[c]
+    s = analysis.summary(res.transitions, c, SHORT_S, start_s=START_S)
+    assert s["strict_conformity"] == 1.0
+    late = res.transitions[res.transitions.time_s >= START_S]
+    ends = late[late.from_state == "RDE"]
+    assert len(ends) >= 5 and set(ends.signal) == {"pep"}
+    t = res.table[res.table.time_s >= START_S]
+    lo, hi = p["joint_range"]["beta"], p["joint_range"]["gamma"]
+    margin = 5.0  # degrees from either limit
+    assert t.beta_deg.min() > lo[0] + margin and t.beta_deg.max() < lo[1] - margin
+    assert t.gamma_deg.min() > hi[0] + margin and t.gamma_deg.max() < hi[1] - margin
+    stance = t[t.state.str.startswith("R")]
+    assert stance.tarsus_z_mm.max() < -5.0  # mm below the TC joint
+    assert stance.tarsus_x_mm.max() - stance.tarsus_x_mm.min() < 4.0
+    assert 0.1 < len(stance) / len(t) < 0.5
+
+
+def test_held_trunk_stands_where_the_free_body_settles_and_does_not_move():
+    cfg = pipeline.run_config(SECTION, "hind_forward", duration_s=1.0)
+    st = simulate.setup(cfg)
+    pose = st.params["trunk"]["held_pose"]
+    assert 8.0 < pose[2] < body.rest_height(st.params)  # settled on the held legs, below the touching height
+    assert all(st.model.jnt_type[j] != mujoco.mjtJoint.mjJNT_FREE for j in range(st.model.njnt))
+    res = simulate.run(cfg, s=st)
+    assert res.table.trunk_z_mm.max() - res.table.trunk_z_mm.min() < 1e-9
+    free = body.model_params({"trunk": {"held": False}}, "hind_forward")
+    assert body.trunk_held_pose(free) is None
+    with pytest.raises(ValueError, match="trunk.held must be true or false"):
+        body.trunk_held_pose({"trunk": {"held": "yes"}})
+    with pytest.raises(ValueError, match="held_pose must be 7 finite numbers"):
+        body.trunk_held_pose({"trunk": {"held": True, "held_pose": [0, 0, 1]}})

@@ -7,6 +7,13 @@ gravity_mm_s2: 9810.0
 
 trunk:
   radius: 1.25            # mm; Carausius thorax is 2-3 mm wide
+  # Holder (docs/stepping.md, "Holder"): true fixes the trunk at the pose it takes standing on its six
+  # held legs (measured at set-up), as the animal is fixed on a holder above the tread-band in the
+  # single-leg preparations section 2.2.2 compares the simulation with.  Needed where the free body is
+  # not statically stable on the five supporting legs: with the centre of mass just behind the hind
+  # coxae (leg_insertion_x), lifting a hind leg tips the trunk back onto the abdomen's tip (the R3 hip
+  # drops from 10.0 to 7.8 mm), though section 2.2.2 has the other legs "stabilize the animal's position".
+  held: false
 leg_insertion_x:          # mm along the trunk axis from the trunk centre (anterior +), cf. Cruse 1976 segment lengths
   front: 31.0
   middle: 13.0
@@ -56,13 +63,22 @@ leg_overrides:
     muscle: {alpha: {fmax: 450.0}}
     armature_kg_mm2: {gamma: 0.4}
   middle: {}
-  # hind: stronger CT muscles (section 2.4.2: "the hind leg generally needs to produce more force"),
-  # levator 2x the depressor so that the swing lifts against the 0.51 l(gamma) depressor co-activation
-  # of Table 2.5; near-zero passive FT forces so that the 0.02/0.01 swing flexion moves the tibia
+  # hind (issue 14; the numbers: docs/errata.md "Table 2.5, hind column: resolved"):
+  # - CT muscles stronger (section 2.4.2: "the hind leg generally needs to produce more force"), the
+  #   levator 3x the depressor: in the swing (levation row) the depressor co-activation 0.51 l(gamma)
+  #   exceeds the levator 4 d(gamma) + 0.1 by up to 2.34x (at FT pos flex, 125 deg), and section 2.4.4
+  #   has the leg move down only after FT pos flex, so the levator must be >= 2.34x the depressor;
+  # - FT force-length slope k_l 2 and no passive FT stiffness: the swing's flexor/extensor 0.02/0.01
+  #   hold the FT where their forces balance, 100 + (0.01/0.03)/(k_l r/l0) rad, which is 123.9 deg
+  #   (below FT pos flex 125 deg, so no swing ever ends) with k_l 4, 147.8 deg with k_l 2;
+  # - FT armature 0.02 kg mm^2 (80x the tibia's own inertia, 1/10 of the other legs'): with 0.2 the
+  #   weak swing muscles decelerate the tibia by only ~11 rad/s^2, so the RLE extension runs on
+  #   through the swing (-215 deg/s 0.1 s after lift-off) to the FT limit.
   hind:
-    fmax_scale: {lev: 4.0, dep: 2.0}
-    passive: {gamma: {stiffness_mN_mm_rad: 0.5, damping_mN_mm_s_rad: 0.2}}
-    muscle: {alpha: {fmax: 400.0}}
+    fmax_scale: {lev: 6.0, dep: 2.0}
+    muscle: {alpha: {fmax: 400.0}, gamma: {k_l: 2.0}}
+    passive: {gamma: {stiffness_mN_mm_rad: 0.0, damping_mN_mm_s_rad: 0.2}}
+    armature_kg_mm2: {gamma: 0.02}
 # supporting legs: all six muscles at this activation (strong co-contraction)
 hold_activation: 15.0
 
@@ -118,9 +134,9 @@ ground:
   # one running across it
   slide_axes: [x, y]
 
-# Per-condition overrides (applied after the keys above, before config's `model:`).  The front and hind
-# legs do not step on the tread-plate with the Table 2.5 activations and any muscle scaling found so
-# far (docs/stepping.md, Gaps): they keep the issue-6 working point (frictionless ground, force GC,
+# Per-condition overrides (applied after the keys above, before config's `model:`).  The front leg
+# does not step on the tread-plate with the Table 2.5 activations and any muscle scaling found so
+# far (docs/stepping.md, Gaps): it keeps the issue-6 working point (frictionless ground, force GC,
 # 20 ms contacts, the 50 ms fCO low-pass), which issue 14 asks to replace.  Not done.
 condition_overrides:
   front_forward:
@@ -128,7 +144,6 @@ condition_overrides:
     ground_contact_signal: force
     contact: {solref: [0.02, 1.0]}
     fco_velocity_tau_s: 0.05
+  # hind leg (issue 14): on the tread-plate like the middle legs, trunk on the holder (see trunk.held)
   hind_forward:
-    ground: {model: slippery}
-    ground_contact_signal: force
-    contact: {solref: [0.02, 1.0]}
+    trunk: {held: true}

@@ -146,6 +146,28 @@ def rest_height(params: dict) -> float:
     return -min(zs) + params["segment_radius"]["tibia"]
 
 
+def trunk_held_pose(params: dict) -> list[float] | None:
+    """The holder's trunk pose [x, y, z, qw, qx, qy, qz] (mm), or None for a free trunk.
+
+    ``trunk.held: true`` fixes the trunk (the animal on a holder above a tread-band, docs/stepping.md
+    "Holder"); ``trunk.held_pose`` is the pose, which :func:`insectmodel.stepping.simulate.setup` measures
+    by letting the free body settle on its six held legs.  Without it the rest height is used.
+    """
+    t = params.get("trunk") or {}
+    held = t.get("held", False)
+    if not isinstance(held, bool):
+        raise ValueError(f"stepping model trunk.held must be true or false, got {held!r}")
+    if not held:
+        return None
+    pose = t.get("held_pose")
+    if pose is None:
+        return [0.0, 0.0, rest_height(params), 1.0, 0.0, 0.0, 0.0]
+    pose = [float(x) for x in pose]
+    if len(pose) != 7 or not all(math.isfinite(x) for x in pose):
+        raise ValueError(f"stepping model trunk.held_pose must be 7 finite numbers [x, y, z, qw, qx, qy, qz], got {pose!r}")
+    return pose
+
+
 def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep: float = 5e-4) -> str:
     """Return the MJCF text of the six-legged model."""
     p = params or model_params()
@@ -209,8 +231,14 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
             friction=_fmt(ground["friction"], 0.005, 0.0001), solref=solref, solimp=solimp, rgba=".6 .6 .75 1",
         )
     z0 = rest_height(p)
-    trunk = ET.SubElement(world, "body", name="trunk", pos=_fmt(0, 0, z0))
-    ET.SubElement(trunk, "freejoint", name="root")
+    held = trunk_held_pose(p)
+    if held is None:
+        trunk = ET.SubElement(world, "body", name="trunk", pos=_fmt(0, 0, z0))
+        ET.SubElement(trunk, "freejoint", name="root")
+    else:
+        # trunk held by a holder (docs/stepping.md, "Holder"): no free joint, fixed at the pose it
+        # took standing on its six held legs
+        trunk = ET.SubElement(world, "body", name="trunk", pos=_fmt(*held[:3]), quat=_fmt(*held[3:]))
     half = trunk_len / 2
     ET.SubElement(
         trunk, "geom", name="trunk", type="capsule", fromto=_fmt(half, 0, 0, -half, 0, 0), size=_fmt(r_trunk),
@@ -298,7 +326,8 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
     ET.SubElement(sens, "contact", name="collision", geom1=f"{leg}_tibia", data="found dist", reduce="mindist")
 
     key_q = [0.0] * len(ground.get("slide_axes", ["x", "y"])) if plate else []  # tread-plate slides first (world body defined before the trunk)
-    key_q += [0.0, 0.0, z0, 1.0, 0.0, 0.0, 0.0]
+    if held is None:
+        key_q += [0.0, 0.0, z0, 1.0, 0.0, 0.0, 0.0]
     for side in SIDES:
         for lt in LEG_TYPES:
             key_q += [math.radians(x) for x in p["rest_posture"][lt]]

@@ -20,6 +20,8 @@ state belongs to the sense organ; the controller itself stays memoryless (Table 
 
 from __future__ import annotations
 
+import copy
+
 import math
 from dataclasses import dataclass, field
 
@@ -82,9 +84,32 @@ def stepping_leg(condition: str) -> str:
     return body.leg_name("R", CONDITION_LEG[condition])
 
 
+def hold_trunk_where_it_stands(params: dict, leg: str, timestep_s: float) -> dict:
+    """``params`` with ``trunk.held_pose`` = the pose the free trunk takes on its six held legs.
+
+    The free model (same legs, ground and contacts) is held for ``settle_s`` with every leg at the
+    supporting co-contraction, then the trunk's pose is read: the holder takes the animal where it
+    stands, so the held legs carry no preload from it (docs/stepping.md, "Holder").
+    """
+    free = copy.deepcopy(params)
+    free["trunk"] = {**(free.get("trunk") or {}), "held": False}
+    m = body.build_model(body.BodySpec(stepping_leg=leg), free, timestep_s)
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    d.ctrl[:] = hold_controls(m, free)
+    for _ in range(int(round(free["settle_s"] / m.opt.timestep))):
+        mujoco.mj_step(m, d)
+    bid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk")
+    out = copy.deepcopy(params)
+    out["trunk"] = {**(out.get("trunk") or {}), "held_pose": [float(x) for x in (*d.xpos[bid], *d.xquat[bid])]}
+    return out
+
+
 def setup(cfg: RunConfig) -> Setup:
     params = body.model_params(cfg.model_overrides, cfg.condition)
     leg = stepping_leg(cfg.condition)
+    if body.trunk_held_pose(params) is not None and (params.get("trunk") or {}).get("held_pose") is None:
+        params = hold_trunk_where_it_stands(params, leg, cfg.timestep_s)
     model = body.build_model(body.BodySpec(stepping_leg=leg), params, cfg.timestep_s)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, 0)
@@ -94,14 +119,18 @@ def setup(cfg: RunConfig) -> Setup:
         raise RuntimeError(f"actuators of {leg} are not contiguous: {ids}")
     ctl = StepController.for_condition(cfg.condition, params["ar_flexion_velocity_deg_s"], cfg.threshold_overrides,
                                        mirror_magnitude=params["hind_mirror_magnitude"])
-    # supporting legs: activation hold / fmax_scale, so both muscles of a pair pull equally at rest
+    return Setup(model, data, ctl, params, leg, slice(ids[0], ids[0] + 6), hold_controls(model, params))
+
+
+def hold_controls(model: mujoco.MjModel, params: dict) -> np.ndarray:
+    """Supporting legs' activations: hold / fmax_scale, so both muscles of a pair pull equally at rest."""
     hold = np.empty(model.nu)
     for i in range(model.nu):
         name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_ACTUATOR, i)
         leg_name, muscle = name.split("_")
         lt = body.LEG_TYPES[int(leg_name[1]) - 1]
         hold[i] = params["hold_activation"] / body.leg_params(params, lt)["fmax_scale"][muscle]
-    return Setup(model, data, ctl, params, leg, slice(ids[0], ids[0] + 6), hold)
+    return hold
 
 
 @dataclass
