@@ -68,6 +68,9 @@ leg_overrides:
   #   levator 3x the depressor: in the swing (levation row) the depressor co-activation 0.51 l(gamma)
   #   exceeds the levator 4 d(gamma) + 0.1 by up to 2.34x (at FT pos flex, 125 deg), and section 2.4.4
   #   has the leg move down only after FT pos flex, so the levator must be >= 2.34x the depressor;
+  #   the depressor 4x: it must keep the tarsus on the plate in stance against the reaction of the
+  #   0.96 extensor (with 2x the stance lost contact RDE -> PDE 33 times in 11 s at 50 % activation
+  #   noise, with 4x none; chosen with the noise sweep in view, docs/stepping.md "Hind leg");
   # - FT force-length slope k_l 2 and no passive FT stiffness: the swing's flexor/extensor 0.02/0.01
   #   hold the FT where their forces balance, 100 + (0.01/0.03)/(k_l r/l0) rad, which is 123.9 deg
   #   (below FT pos flex 125 deg, so no swing ever ends) with k_l 4, 147.8 deg with k_l 2;
@@ -75,7 +78,7 @@ leg_overrides:
   #   weak swing muscles decelerate the tibia by only ~11 rad/s^2, so the RLE extension runs on
   #   through the swing (-215 deg/s 0.1 s after lift-off) to the FT limit.
   hind:
-    fmax_scale: {lev: 6.0, dep: 2.0}
+    fmax_scale: {lev: 12.0, dep: 4.0}
     muscle: {alpha: {fmax: 400.0}, gamma: {k_l: 2.0}}
     passive: {gamma: {stiffness_mN_mm_rad: 0.0, damping_mN_mm_s_rad: 0.2}}
     armature_kg_mm2: {gamma: 0.02}
