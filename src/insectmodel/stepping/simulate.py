@@ -21,7 +21,6 @@ state belongs to the sense organ; the controller itself stays memoryless (Table 
 from __future__ import annotations
 
 import copy
-
 import math
 from dataclasses import dataclass, field
 
