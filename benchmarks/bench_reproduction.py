@@ -16,7 +16,10 @@ their script name (``workflow/scripts/<name>.py`` -> the ``.smk`` file that name
 
 ``scaling``: N animals in the copy's raw_data/ (the committed ones plus synthetic copies of animal A's
 folder under new ids, traces linked, not copied) and times a dry run (``snakemake -n``: DAG building and job
-selection, no job runs): CPU seconds, planned jobs, and both per animal.
+selection, no job runs): CPU seconds, planned jobs, and both per animal.  From an empty results folder a
+dry run stops at the validation checkpoints; ``--checkpoints-from RESULTS`` (a finished run's results/)
+copies animal A's checkpoint outputs (results/validation/A.*, results/fits/A/*) to every animal under its
+id first, so the dry run plans the whole DAG after the checkpoints (every per-animal and pooled job).
 
 CPU seconds are robust to other load on the machine, wall time is not: report the machine's load.
 """
@@ -193,18 +196,43 @@ def make_animals(raw: Path, template: Path, committed: list[str], n: int) -> lis
     return ids
 
 
-def scaling(tree: Path, ns: list[int]) -> None:
+CHECKPOINT_OUTPUTS = ("validation/{a}.tsv", "validation/{a}.status.json", "validation/{a}.manifest.tsv",
+                      "fits/{a}/parameters.tsv", "fits/{a}/quality.tsv", "fits/{a}/intermediate.tsv")
+
+
+def fake_checkpoints(template: Path, results: Path, animals: list[str]) -> None:
+    """Animal A's checkpoint outputs of a finished run, copied (id replaced) for every animal, newer than
+    the raw files: the dry run then sees every checkpoint done."""
+    for a in animals:
+        for pat in CHECKPOINT_OUTPUTS:
+            src = template / pat.format(a="A")
+            dst = results / pat.format(a=a)
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            if not src.is_file():  # a template from main's tree has no manifest: the header is enough here
+                dst.write_text("path\tbytes\tsha256\n")
+                continue
+            text = src.read_text()
+            if src.name.endswith("status.json"):
+                text = text.replace('"animal": "A"', f'"animal": "{a}"')
+            dst.write_text(text)
+
+
+def scaling(tree: Path, ns: list[int], checkpoints_from: Path | None = None) -> None:
     tmp = Path(tempfile.mkdtemp(prefix="bench_scale_"))
     work = copy_tree(tree, tmp / "work")
     keep_raw = tmp / "raw_template"
     shutil.copytree(work / "raw_data", keep_raw)
     committed = sorted(d.name for d in (work / "raw_data").iterdir() if d.is_dir())
     snakemake = str(Path(sys.executable).with_name("snakemake"))
-    print(f"tree {tree}, load average {os.getloadavg()[0]:.1f}")
+    print(f"tree {tree}, load average {os.getloadavg()[0]:.1f}, checkpoint outputs from {checkpoints_from or '-'}")
     print(f"{'N':>5s} {'dry-run CPU s':>14s} {'wall s':>8s} {'jobs':>7s} {'CPU ms/animal':>14s} {'jobs/animal':>12s}")
     for n in ns:
         make_animals(work / "raw_data", keep_raw / "A", committed, n)
         shutil.rmtree(work / ".snakemake", ignore_errors=True)
+        shutil.rmtree(work / "results", ignore_errors=True)
+        if checkpoints_from:
+            animals = sorted(d.name for d in (work / "raw_data").iterdir() if d.is_dir())
+            fake_checkpoints(checkpoints_from, work / "results", animals)
         env = dict(os.environ, PYTHONPATH=str(work / "src"))
         c0 = children_cpu()
         t0 = time.perf_counter()
@@ -227,11 +255,13 @@ def main() -> None:
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--n", type=int, nargs="+", default=[10, 30, 100])
     ap.add_argument("--keep", action="store_true", help="keep the temporary copy")
+    ap.add_argument("--checkpoints-from", default=None,
+                    help="scaling: a finished run's results/ whose animal-A checkpoint outputs every animal gets")
     a = ap.parse_args()
     if a.mode == "full":
         full(Path(a.tree).resolve(), a.cores, a.keep)
     else:
-        scaling(Path(a.tree).resolve(), a.n)
+        scaling(Path(a.tree).resolve(), a.n, Path(a.checkpoints_from).resolve() if a.checkpoints_from else None)
 
 
 if __name__ == "__main__":

@@ -98,3 +98,75 @@ def test_every_png_of_the_run_has_its_svg(finished_run):
     assert len(pngs) > 40
     missing = [str(p.relative_to(finished_run)) for p in pngs if not p.with_suffix(".svg").is_file()]
     assert not missing, f"PNG figures without an SVG beside them: {missing}"
+
+
+def planned_jobs(dry_run_output: str) -> list[tuple[str, str]]:
+    """(rule, animal wildcard or "") of every job a `snakemake -n` run lists."""
+    jobs, rule = [], None
+    for line in dry_run_output.splitlines():
+        s = line.strip()
+        head = s.split(" ", 1)
+        if s.endswith(":") and len(head) == 2 and head[0] in ("rule", "localrule", "checkpoint", "localcheckpoint"):
+            if rule is not None:
+                jobs.append((rule, ""))
+            rule = head[1][:-1]
+        elif rule is not None and s.startswith("wildcards:"):
+            wc = dict(kv.split("=", 1) for kv in s[len("wildcards:"):].strip().split(", ") if "=" in kv)
+            jobs.append((rule, wc.get("animal", "")))
+            rule = None
+        elif rule is not None and s == "":
+            continue
+        elif rule is not None and s.startswith(("jobid:", "resources:", "input:", "output:", "log:", "reason:",
+                                                 "benchmark:", "threads:", "priority:", "conda-env:")):
+            continue
+    if rule is not None:
+        jobs.append((rule, ""))
+    return jobs
+
+
+def test_planned_jobs_reads_rule_and_animal():
+    out = ("rule extract_animal:\n    input: a\n    jobid: 3\n    wildcards: animal=C\n    resources: tmpdir=/tmp\n\n"
+           "checkpoint fit_animal:\n    jobid: 4\n    wildcards: animal=C\n\n"
+           "rule simulation_population_models:\n    jobid: 5\n    resources: tmpdir=/tmp\n\n"
+           "localrule all:\n    jobid: 0\n")
+    assert planned_jobs(out) == [("extract_animal", "C"), ("fit_animal", "C"), ("simulation_population_models", ""),
+                                 ("all", "")]
+
+
+# Per-animal jobs that read a pooled file by definition: the averaged and leave-one-out configurations
+# (Fig 5.1; chapter 5 and the Hill-muscle stepping) change when an animal joins the mean, and the
+# animal's report page shows them. Everything else of another animal must not rerun.
+POOLED_PER_ANIMAL = {"simulation_models", "hill_stepping_animal", "report_animal_page"}
+
+
+@pytest.mark.slow
+def test_adding_an_animal_reruns_only_its_own_and_the_pooled_jobs(finished_run, tmp_path):
+    copy = tmp_path / "added" / "project"
+    shutil.copytree(finished_run, copy, symlinks=True)  # modification times kept
+    new = copy / "raw_data" / "C"
+    shutil.copytree(copy / "raw_data" / "A", new)
+    meta = new / "metadata.yaml"
+    meta.write_text(meta.read_text().replace("animal_id: A", "animal_id: C"))
+    # C's checkpoints (validation verdict, whether its fit needs the others' means) decide which of its jobs
+    # exist: run them, then plan the rest
+    snakemake(copy, "--cores", "1", "results/validation/C.status.json", "results/fits/C/parameters.tsv")
+    proc = snakemake(copy, "-n")
+    jobs = planned_jobs(proc.stdout + proc.stderr)
+    # an animal whose own fit lacks a parameter takes the mean of the others (C now among them): its
+    # chapter-5 jobs depend on every animal, and only then
+    from insectmodel.simulation.pipeline import needs_fallback
+
+    borrowing = {a for a in ("A", "B") if needs_fallback(copy / "results" / "fits" / a / "parameters.tsv")}
+    assert borrowing != {"A", "B"}, "no animal of .test has a complete fit: the check below would test nothing"
+    fallback_rules = {"simulation_activation", "simulation_own_models"}
+    others = sorted({(r, a) for r, a in jobs if a and a != "C" and r not in POOLED_PER_ANIMAL
+                     and not (a in borrowing and r in fallback_rules)})
+    assert not others, f"adding animal C reruns other animals' own jobs: {others}"
+    mine = {r for r, a in jobs if a == "C"}
+    # positive control: C itself goes through every per-animal stage, and the pooled chapter-5 jobs rerun
+    for rule in ("kinetics_animal", "report_animal_traces", "simulation_activation", "simulation_own_models",
+                 "simulation_models", "report_animal_page"):
+        assert rule in mine, f"{rule} of the new animal C is not planned: {sorted(mine)}"
+    pooled = {r for r, a in jobs if not a}
+    for rule in ("simulation_population_models", "simulation_summary", "population_tables", "report_index"):
+        assert rule in pooled, f"pooled rule {rule} is not re-planned after adding C: {sorted(pooled)}"

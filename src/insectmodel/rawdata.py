@@ -1062,3 +1062,25 @@ def write_pattern(spike_times_s: np.ndarray, path: Path | str) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     pd.DataFrame({"spike_time_s": np.asarray(spike_times_s, float)}).to_csv(
         path, index=False, float_format="%.6f", lineterminator="\n")
+
+
+def raw_file_manifest(folder: Path | str) -> str:
+    """Manifest of one animal folder: every regular file (symlinks are not followed, as the workflow's
+    raw-file list), sorted, one line ``path<TAB>bytes<TAB>sha256`` with the path relative to the folder.
+    The workflow's validation writes it; the animal's later jobs take it as their one raw-data input
+    (issue 16). A file that cannot be read gets ``unreadable: <reason>`` as its hash."""
+    import hashlib
+
+    folder = Path(folder)
+    lines = ["path\tbytes\tsha256"]
+    for p in sorted(q for q in folder.rglob("*") if q.is_file() and not q.is_symlink()):
+        rel = p.relative_to(folder).as_posix()
+        try:
+            h = hashlib.sha256()
+            with open(p, "rb") as fh:
+                for block in iter(lambda: fh.read(1 << 20), b""):
+                    h.update(block)
+            lines.append(f"{rel}\t{p.stat().st_size}\t{h.hexdigest()}")
+        except OSError as exc:
+            lines.append(f"{rel}\t\tunreadable: {exc.strerror or exc}")
+    return "\n".join(lines) + "\n"

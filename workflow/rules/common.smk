@@ -32,6 +32,17 @@ def animal_raw_files(wildcards):
     return raw_files_of(wildcards.animal)
 
 
+# One input per animal for every job after validation (issue 16). validate_animal (the only rule that
+# lists the raw files) writes this manifest of every raw file (path, bytes, sha256). It is rewritten
+# whenever a raw file is added, removed or changed (validation reruns), so downstream jobs rerun exactly
+# when they would with the raw files as inputs, and Snakemake checks one file per job instead of ~36.
+MANIFEST = RESULTS / "validation" / "{animal}.manifest.tsv"
+
+
+def manifest_of(animal):
+    return str(MANIFEST).format(animal=animal)
+
+
 def animal_passed_validation(animal):
     """Read the validation checkpoint's verdict for one animal (evaluated at run time)."""
     status = checkpoints.validate_animal.get(animal=animal).output.status
@@ -116,6 +127,38 @@ def per_simulation_animal(pattern):
         return [pattern.format(animal=a) for a in simulation_animals()]
 
     return _inputs
+
+
+def _fit_parameters_of(animal):
+    """results/fits/<animal>/parameters.tsv once it is made. A finished, up-to-date fit (newer than its
+    inputs) is read directly; otherwise through the fit_animal checkpoint, so that the asking job is
+    re-evaluated after the fit. (Snakemake 9 does not re-evaluate a job that asks a finished checkpoint
+    when the job itself appears only after the validation checkpoints: its input stays <TBD>.)"""
+    path = RESULTS / "fits" / animal / "parameters.tsv"
+    inputs = [RESULTS / "extraction" / animal / "points.tsv", RESULTS / "validation" / f"{animal}.status.json"]
+    if path.is_file() and all(p.is_file() and p.stat().st_mtime <= path.stat().st_mtime for p in inputs):
+        return str(path)
+    return checkpoints.fit_animal.get(animal=animal).output.parameters
+
+
+def simulation_parameter_animals(wildcards):
+    """Whose parameters.tsv a chapter-5 per-animal job reads: the animal's own, and every chapter-5
+    animal's only when its own fit lacks a parameter (filled with their mean). So adding an animal does
+    not rerun another animal's activation search."""
+    from insectmodel.simulation.pipeline import needs_fallback
+
+    a = wildcards.animal
+    if not needs_fallback(_fit_parameters_of(a)):
+        return [a]
+    others = simulation_animals()
+    return others + ([a] if a not in others else [])
+
+
+def simulation_parameter_inputs(wildcards):
+    """The other animals' parameters.tsv where the animal's own fit lacks a parameter, else none."""
+    return [
+        str(RESULTS / "fits" / a / "parameters.tsv") for a in simulation_parameter_animals(wildcards) if a != wildcards.animal
+    ]
 
 
 # recovery check: synthetic animals with ground truth (only rule recovery_table reads it)

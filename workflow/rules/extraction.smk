@@ -6,7 +6,7 @@ EXTRACTION_PLOTS = ["passive", "force_activation", "force_length", "quick_releas
 
 rule extract_animal:
     input:
-        raw=animal_raw_files,
+        manifest=MANIFEST,
         status=RESULTS / "validation" / "{animal}.status.json",
     output:
         points=RESULTS / "extraction" / "{animal}" / "points.tsv",

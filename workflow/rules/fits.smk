@@ -3,7 +3,8 @@
 # quality.tsv (curve, status, reason, n_points, r2); read with insectmodel.fitting.load_parameters.
 
 
-rule fit_animal:
+# a checkpoint: whether a parameter failed decides the inputs of the chapter-5 jobs (common.smk)
+checkpoint fit_animal:
     input:
         points=RESULTS / "extraction" / "{animal}" / "points.tsv",
         status=RESULTS / "validation" / "{animal}.status.json",

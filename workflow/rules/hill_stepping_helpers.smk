@@ -22,7 +22,7 @@ def _hill_animal(wc):
 
 
 HILL_MODEL_INPUTS = dict(
-    raw=lambda wc: raw_files_of(_hill_animal(wc)),
+    manifest=lambda wc: manifest_of(_hill_animal(wc)),
     params=lambda wc: [str(RESULTS / "fits" / a / "parameters.tsv") for a in hill_param_animals(_hill_animal(wc))],
     paradigms=per_simulation_animal(str(SIM / "{animal}" / "activation_paradigms.tsv")),
 )

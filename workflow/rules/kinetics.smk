@@ -5,7 +5,7 @@
 
 rule kinetics_animal:
     input:
-        raw=animal_raw_files,
+        manifest=MANIFEST,
         status=RESULTS / "validation" / "{animal}.status.json",
     output:
         table=RESULTS / "kinetics" / "{animal}" / "kinetics.tsv",

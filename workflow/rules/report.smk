@@ -35,7 +35,7 @@ rule report_schematics:
 
 rule report_animal_traces:
     input:
-        animal_raw_files,
+        MANIFEST,
     output:
         directory(RESULTS / "report" / "{animal}" / "raw_traces"),
     log:

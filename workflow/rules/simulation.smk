@@ -1,10 +1,15 @@
 # Stage: chapter-5 muscle simulations (issue 5): activation dynamics, the four model configurations,
 # NRMSD tables, SE compensation, leave-one-animal-out. Animals without physiological trials (J) are
 # left out (section 5.3.1: nine muscles A-I).
+# Job structure (issue 16): the per-animal jobs read that animal's files only (simulation_activation,
+# simulation_own_models); the averaged and leave-one-out configurations need every animal's model, so one
+# pooled job writes them all into population_models.json and the per-animal simulation_models jobs read
+# it. Adding an animal reruns its own jobs, the pooled ones and the averaged configurations (which change
+# by definition), never another animal's activation search. An animal whose chapter-3 fit lacks a
+# parameter borrows the other animals' mean (pipeline.load_models_with_fallback): only then its jobs read
+# the other animals' parameters (simulation_parameter_inputs in common.smk).
 SIM = RESULTS / "simulation"
-SIM_ANIMAL_FILES = {
-    "nrmsd": "nrmsd.tsv",
-    "traces": "traces.tsv",
+SIM_OWN_FILES = {
     "se_points": "se_compensation.tsv",
     "traces_png": "traces.png",
     "fig_5_8": "fig_5_8.png",
@@ -16,10 +21,10 @@ SIM_ANIMAL_FILES = {
 
 rule simulation_activation:
     input:
-        raw=animal_raw_files,
+        manifest=MANIFEST,
         status=RESULTS / "validation" / "{animal}.status.json",
         params=RESULTS / "fits" / "{animal}" / "parameters.tsv",
-        all_params=per_simulation_animal(str(RESULTS / "fits" / "{animal}" / "parameters.tsv")),
+        donors=simulation_parameter_inputs,
     output:
         trials=SIM / "{animal}" / "activation_trials.tsv",
         paradigms=SIM / "{animal}" / "activation_paradigms.tsv",
@@ -35,24 +40,67 @@ rule simulation_activation:
         runtime=2,
     params:
         folder=lambda wc: str(RAW / wc.animal),
-        animals=simulation_animals,
     script:
         "../scripts/simulation_activation.py"
 
 
-rule simulation_models:
+rule simulation_own_models:
     input:
-        raw=animal_raw_files,
-        params=per_simulation_animal(str(RESULTS / "fits" / "{animal}" / "parameters.tsv")),
-        paradigms=per_simulation_animal(str(SIM / "{animal}" / "activation_paradigms.tsv")),
+        manifest=MANIFEST,
+        params=RESULTS / "fits" / "{animal}" / "parameters.tsv",
+        donors=simulation_parameter_inputs,
+        paradigms=SIM / "{animal}" / "activation_paradigms.tsv",
         points=RESULTS / "extraction" / "{animal}" / "points.tsv",
     output:
-        **{k: str(SIM / "{animal}" / v) for k, v in SIM_ANIMAL_FILES.items()},
-        **{
-            f"{k}_svg": str(SIM / "{animal}" / v[:-4]) + ".svg"
-            for k, v in SIM_ANIMAL_FILES.items()
-            if v.endswith(".png")
-        },
+        **{k: str(SIM / "{animal}" / v) for k, v in SIM_OWN_FILES.items()},
+        **{f"{k}_svg": str(SIM / "{animal}" / v[:-4]) + ".svg" for k, v in SIM_OWN_FILES.items() if v.endswith(".png")},
+        own=SIM / "{animal}" / "own_models.json",
+    log:
+        "logs/simulation/{animal}_own_models.log",
+    benchmark:
+        "logs/benchmark/simulation_own_models/{animal}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        runtime=2,
+    params:
+        folder=lambda wc: str(RAW / wc.animal),
+    script:
+        "../scripts/simulation_own_models.py"
+
+
+rule simulation_population_models:
+    input:
+        params=per_simulation_animal(str(RESULTS / "fits" / "{animal}" / "parameters.tsv")),
+        paradigms=per_simulation_animal(str(SIM / "{animal}" / "activation_paradigms.tsv")),
+    output:
+        SIM / "population_models.json",
+    log:
+        "logs/simulation/population_models.log",
+    benchmark:
+        "logs/benchmark/simulation_population_models.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=2,
+    params:
+        animals=simulation_animals,
+    script:
+        "../scripts/simulation_population_models.py"
+
+
+rule simulation_models:
+    input:
+        manifest=MANIFEST,
+        own=SIM / "{animal}" / "own_models.json",
+        population=SIM / "population_models.json",
+    output:
+        nrmsd=SIM / "{animal}" / "nrmsd.tsv",
+        traces=SIM / "{animal}" / "traces.tsv",
     log:
         "logs/simulation/{animal}_models.log",
     benchmark:
@@ -65,7 +113,6 @@ rule simulation_models:
         runtime=2,
     params:
         folder=lambda wc: str(RAW / wc.animal),
-        animals=simulation_animals,
     script:
         "../scripts/simulation_models.py"
 

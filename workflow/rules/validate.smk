@@ -7,6 +7,8 @@ checkpoint validate_animal:
     output:
         table=RESULTS / "validation" / "{animal}.tsv",
         status=RESULTS / "validation" / "{animal}.status.json",
+        # every raw file's path, size and sha256: the one input of the animal's later jobs (common.smk)
+        manifest=MANIFEST,
     log:
         "logs/validate/{animal}.log",
     benchmark:

@@ -25,7 +25,7 @@ VL_CODE_SHA256 = _vl_code.hexdigest()
 rule virtual_lab_review:
     input:
         metadata=RAW / VL_REVIEW_ANIMAL / "metadata.yaml",
-        raw=raw_files_of(VL_REVIEW_ANIMAL),
+        manifest=manifest_of(VL_REVIEW_ANIMAL),
     output:
         fig_3_1=report(RESULTS / "figures" / "fig_3_1.png", caption="../report/fig_3_1.rst", category="Chapter 3"),
         fig_3_2=report(RESULTS / "figures" / "fig_3_2.png", caption="../report/fig_3_2.rst", category="Chapter 3"),

@@ -7,6 +7,10 @@ from pathlib import Path
 from insectmodel.logs import script_logging
 
 with script_logging(snakemake.log[0]) as log:
+    from insectmodel.rawdata import raw_file_manifest
+
+    # the animal's one raw-data input for every later job (workflow/rules/common.smk, MANIFEST)
+    Path(snakemake.output.manifest).write_text(raw_file_manifest(snakemake.params.folder))
     try:
         from insectmodel.validation import ValidationSettings, validate_animal_guarded, write_outputs
 

@@ -1,8 +1,11 @@
 """Chapter-5 stage: what the workflow scripts call (importable without Snakemake).
 
 * :func:`run_activation` - per animal: optimise the activation dynamics of every chapter-5 trial;
-* :func:`run_models` - per animal: simulate every trial in every configuration (+ leave-one-out and
-  the SE-compensated force-length curve), score, write traces and the animal's figures;
+* :func:`run_own_models` - per animal, own files only: the muscle-specific and SE-compensated models,
+  the animal's figures;
+* :func:`write_population_models` - pooled: every animal's own model in one file (the means need all);
+* :func:`run_configuration_models` - per animal, after the pooled file: the averaged and leave-one-out
+  configurations, the animal's NRMSD and trace tables (:func:`run_models` = both per-animal steps);
 * :func:`run_summary` - pooled: Table 5.1, the configuration comparison, Figs 5.3-5.10, t-tests,
   leave-one-out table.
 """
@@ -191,40 +194,127 @@ def own_models(params_paths: dict[str, str], paradigm_paths: dict[str, str], log
     return {a: MuscleModel(hills[a], activation_of(paradigm_paths[a])) for a in sorted(params_paths)}, subst
 
 
-def run_models(animal: str, folder, params_paths: dict, paradigm_paths: dict, points_path, config: dict,
-               out: dict[str, str], log=None) -> pd.DataFrame:
+def needs_fallback(params_path) -> bool:
+    """Whether :func:`load_models_with_fallback` would fill a parameter of this animal from the other
+    animals (a failed chapter-3 fit).  When it would not, the animal's own ``parameters.tsv`` alone gives
+    the same model, so its chapter-5 per-animal jobs need no other animal's files (the workflow reads this
+    through the ``fit_animal`` checkpoint)."""
+    df = load_parameter_table(params_path)
+    if not {"parameter", "value"} <= set(df.columns):
+        return True  # load_models_with_fallback names the missing column
+    vals = dict(zip(df["parameter"].astype(str), pd.to_numeric(df["value"], errors="coerce")))
+    return any(not np.isfinite(vals.get(f, float("nan"))) for f in ALL_FIELDS if f != "c_pos")
+
+
+# Model files (the pooled population_models.json, the animal's own_models.json): MuscleModels as JSON,
+# floats written with repr, so they read back bit for bit.
+def _model_doc(models: dict[str, MuscleModel]) -> dict:
+    return {k: {"hill": {f: float(getattr(m.hill, f)) for f in ALL_FIELDS},
+                "ad": {f: float(getattr(m.ad, f)) for f in ("tau_im_s", "scaling_im", "tau_it_s", "scaling_it")}}
+            for k, m in models.items()}
+
+
+def write_models(models: dict[str, MuscleModel], path) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(_model_doc(models), indent=1, sort_keys=True) + "\n")
+
+
+def read_models(path) -> dict[str, MuscleModel]:
+    doc = json.loads(Path(path).read_text())
+    return {k: MuscleModel(HillParameters(**d["hill"]), ActivationDynamics(**d["ad"])) for k, d in sorted(doc.items())}
+
+
+def write_population_models(params_paths: dict[str, str], paradigm_paths: dict[str, str], path, log=None) -> dict:
+    """Pooled: every chapter-5 animal's own model (fallback applied) in one file."""
+    own, _subst = own_models(params_paths, paradigm_paths, log)
+    write_models(own, path)
+    return own
+
+
+OWN_CONFIGURATIONS = ("muscle_specific", "se_compensated")  # need the animal's own files only
+# what run_own_models writes (keys of its ``out``; "substituted" optional)
+SIM_OWN_OUTPUTS = ("own", "se_points", "traces_png", "fig_5_8", "fig_5_9", "fig_5_10", "substituted")
+
+
+def _traces_table(trials: list[SimTrial], sims: dict) -> pd.DataFrame:
+    """Traces on the comparison grid: one row per (trial, sample), one column per model."""
+    frames = []
+    for j, tr in enumerate(trials):
+        d = {"animal": tr.animal, "trial_id": tr.trial_id, "paradigm": tr.paradigm, "label": tr.label,
+             "channel": tr.channel, "t_s": tr.compare_t_s, "recorded": tr.recorded}
+        for name in sims:
+            d[name] = sims[name][j]
+        frames.append(pd.DataFrame(d))
+    return pd.concat(frames, ignore_index=True)
+
+
+def run_own_models(animal: str, folder, params_paths: dict, paradigm_path, points_path, config: dict,
+                   out: dict[str, str], log=None) -> pd.DataFrame:
+    """Per animal, own files only: the muscle-specific model and the SE-compensated one (section 5.3.5),
+    their simulations for the animal's figures (traces, Figs 5.8-5.10), and ``out["own"]`` (both models as
+    JSON) for :func:`run_configuration_models`.  ``params_paths`` holds this animal's parameters.tsv, plus
+    every other chapter-5 animal's where :func:`needs_fallback` says so."""
     from insectmodel.simulation import figures
     from insectmodel.simulation.secomp import compensated_hill, read_force_length_points
 
     s = settings(config)
     trials = trials_of(folder, s)
-    own, subst = own_models(params_paths, paradigm_paths, log)
+    hills, subst = load_models_with_fallback(params_paths, log)
+    own = MuscleModel(hills[animal], activation_of(paradigm_path))
     if "substituted" in out:
         write_tsv(subst[subst["animal"] == animal], out["substituted"])
-    models = configuration_models(own, animal, include_loo=True)
     points = read_force_length_points(points_path)
-    comp_hill, comp_table = compensated_hill(own[animal].hill, points)
-    models["se_compensated"] = MuscleModel(comp_hill, own[animal].ad)
+    comp_hill, comp_table = compensated_hill(own.hill, points)
+    models = {"muscle_specific": own, "se_compensated": MuscleModel(comp_hill, own.ad)}
+    write_models(models, out["own"])
+    err, sims, steps = simulate_models(trials, models, damping_of(s), s)
+    if log:
+        log.info("%s: %d trials x %d own models, %d steps per trace", animal, len(trials), len(models), steps)
+    write_tsv(comp_table, out["se_points"])
+    traces = _traces_table(trials, sims)
+    figures.animal_traces(traces, err, out["traces_png"])
+    figures.se_force_length(animal, comp_table, own.hill, comp_hill, out["fig_5_8"])
+    figures.se_simulations(animal, traces, out["fig_5_9"])
+    figures.se_errors(animal, err, out["fig_5_10"])
+    return err
+
+
+def run_configuration_models(animal: str, folder, population_models, own_path, config: dict, out: dict[str, str],
+                             log=None) -> pd.DataFrame:
+    """Per animal, after the pooled model file: every configuration of Fig 5.1 (averaged, leave-one-out,
+    and the animal's own two models from ``own_path``) in one batch, written to ``nrmsd.tsv`` and
+    ``traces.tsv``.  One batch as before the split: the integrator's Newton stopping test is batch-wide
+    (simulation/kernels.py), so splitting the batch would move the last digits of some traces; the own
+    models' second simulation costs 2 of the 8 models of this job."""
+    s = settings(config)
+    trials = trials_of(folder, s)
+    pop = read_models(population_models) if not isinstance(population_models, dict) else population_models
+    mine = read_models(own_path)
+    if _model_doc({"m": pop[animal]}) != _model_doc({"m": mine["muscle_specific"]}):
+        raise ValueError(f"{own_path}: the muscle-specific model differs from {animal}'s in {population_models} "
+                         "(made from different parameter files?)")
+    models = configuration_models(pop, animal, include_loo=True)
+    models["se_compensated"] = mine["se_compensated"]
     err, sims, steps = simulate_models(trials, models, damping_of(s), s)
     if log:
         log.info("%s: %d trials x %d models, %d steps per trace", animal, len(trials), len(models), steps)
     write_tsv(err.sort_values(["configuration", "paradigm", "order"]), out["nrmsd"])
-    write_tsv(comp_table, out["se_points"])
-    # traces on the comparison grid: one row per (trial, sample)
-    frames = []
-    for j, tr in enumerate(trials):
-        d = {"animal": tr.animal, "trial_id": tr.trial_id, "paradigm": tr.paradigm, "label": tr.label,
-             "channel": tr.channel, "t_s": tr.compare_t_s, "recorded": tr.recorded}
-        for name in models:
-            d[name] = sims[name][j]
-        frames.append(pd.DataFrame(d))
-    traces = pd.concat(frames, ignore_index=True)
-    write_tsv(traces, out["traces"])
-    figures.animal_traces(traces, err, out["traces_png"])
-    figures.se_force_length(animal, comp_table, own[animal].hill, comp_hill, out["fig_5_8"])
-    figures.se_simulations(animal, traces, out["fig_5_9"])
-    figures.se_errors(animal, err, out["fig_5_10"])
+    write_tsv(_traces_table(trials, sims), out["traces"])
     return err
+
+
+def run_models(animal: str, folder, params_paths: dict, paradigm_paths: dict, points_path, config: dict,
+               out: dict[str, str], log=None) -> pd.DataFrame:
+    """Both per-animal chapter-5 steps in one call (tests, benchmarks): :func:`run_own_models` then
+    :func:`run_configuration_models` with every animal's own models."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        own_out = {**out, "own": str(Path(tmp) / "own_models.json")}
+        run_own_models(animal, folder, params_paths, paradigm_paths[animal], points_path, config, own_out, log)
+        own, _ = own_models(params_paths, paradigm_paths)
+        return run_configuration_models(animal, folder, own, own_out["own"], config, out, log)
 
 
 # ----------------------------------------------------------------------------------------------
