@@ -15,7 +15,7 @@ writes each Python process's own and children's rusage at exit; jobs are attribu
 their script name (``workflow/scripts/<name>.py`` -> the ``.smk`` file that names it).
 
 ``scaling``: N animals in the copy's raw_data/ (the committed ones plus synthetic copies of animal A's
-folder under new ids, traces linked, not copied) and times a dry run (``snakemake -n``: DAG building and job
+folder under new ids, the traces folder linked, not copied) and times a dry run (``snakemake -n``: DAG building and job
 selection, no job runs): CPU seconds, planned jobs, and both per animal.  From an empty results folder a
 dry run stops at the validation checkpoints; ``--checkpoints-from RESULTS`` (a finished run's results/)
 copies animal A's checkpoint outputs (results/validation/A.*, results/fits/A/*) to every animal under its
@@ -178,7 +178,7 @@ def full(tree: Path, cores: int, keep: bool) -> None:
 
 def make_animals(raw: Path, template: Path, committed: list[str], n: int) -> list[str]:
     """``raw`` holds the committed animals plus N - len(committed) synthetic ones: ``template``'s folder
-    under new ids (files linked, metadata rewritten)."""
+    under new ids (trial sheet and patterns copied, traces folder linked, metadata rewritten)."""
     for d in list(raw.iterdir()):
         if d.is_dir() and d.name not in committed:
             shutil.rmtree(d)
@@ -190,31 +190,42 @@ def make_animals(raw: Path, template: Path, committed: list[str], n: int) -> lis
         for p in template.iterdir():
             if p.name == "metadata.yaml":
                 (dst / p.name).write_text(re.sub(r"^animal_id:.*$", f"animal_id: {aid}", p.read_text(), flags=re.M))
-            else:
+            elif p.name == "traces":  # the bulk: linked (the workflow reads the trial sheet at parse time)
                 (dst / p.name).symlink_to(p.resolve())
+            elif p.is_dir():
+                shutil.copytree(p, dst / p.name)
+            else:
+                shutil.copyfile(p, dst / p.name)
         ids.append(aid)
     return ids
 
 
 CHECKPOINT_OUTPUTS = ("validation/{a}.tsv", "validation/{a}.status.json", "validation/{a}.manifest.tsv",
-                      "fits/{a}/parameters.tsv", "fits/{a}/quality.tsv", "fits/{a}/intermediate.tsv")
+                      "extraction/{a}/*", "fits/{a}/parameters.tsv", "fits/{a}/quality.tsv", "fits/{a}/intermediate.tsv")
 
 
 def fake_checkpoints(template: Path, results: Path, animals: list[str]) -> None:
-    """Animal A's checkpoint outputs of a finished run, copied (id replaced) for every animal, newer than
-    the raw files: the dry run then sees every checkpoint done."""
-    for a in animals:
-        for pat in CHECKPOINT_OUTPUTS:
-            src = template / pat.format(a="A")
-            dst = results / pat.format(a=a)
-            dst.parent.mkdir(parents=True, exist_ok=True)
-            if not src.is_file():  # a template from main's tree has no manifest: the header is enough here
-                dst.write_text("path\tbytes\tsha256\n")
-                continue
-            text = src.read_text()
-            if src.name.endswith("status.json"):
-                text = text.replace('"animal": "A"', f'"animal": "{a}"')
-            dst.write_text(text)
+    """Animal A's checkpoint outputs of a finished run (validation, extraction, fits), copied (id replaced)
+    for every animal, in that order and newer than the raw files: the dry run then sees every checkpoint
+    done and up to date."""
+    stamp = time.time() + 10
+    for pat in CHECKPOINT_OUTPUTS:
+        stamp += 10
+        for a in animals:
+            sources = sorted(template.glob(pat.format(a="A"))) if "*" in pat else [template / pat.format(a="A")]
+            for src in sources:
+                _fake_one(src, results / (pat.format(a=a).replace("*", src.name)), a, stamp)
+
+
+def _fake_one(src: Path, dst: Path, a: str, stamp: float) -> None:
+    dst.parent.mkdir(parents=True, exist_ok=True)
+    if not src.is_file():  # a template from main's tree has no manifest: the header is enough here
+        dst.write_text("path\tbytes\tsha256\n")
+    elif src.name.endswith("status.json"):
+        dst.write_text(src.read_text().replace('"animal": "A"', f'"animal": "{a}"'))
+    else:
+        shutil.copyfile(src, dst)
+    os.utime(dst, (stamp, stamp))  # future mtimes, in stage order: up to date for the dry run
 
 
 def scaling(tree: Path, ns: list[int], checkpoints_from: Path | None = None) -> None:

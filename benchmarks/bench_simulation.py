@@ -115,14 +115,16 @@ def snakemake_stage(raw: Path, cores: int = 2) -> None:
         if prep.returncode:
             sys.exit(f"upstream stages failed:\n{prep.stderr[-3000:]}")
         t0 = time.perf_counter()
-        run = subprocess.run([*base, "--forcerun", "simulation_activation", "simulation_models", "simulation_summary",
+        run = subprocess.run([*base, "--forcerun", "simulation_activation", "simulation_own_models",
+                              "simulation_population_models", "simulation_models", "simulation_summary",
                               "--", target], cwd=root, capture_output=True, text=True)
         wall = time.perf_counter() - t0
         if run.returncode:
             sys.exit(f"chapter-5 rules failed:\n{run.stderr[-3000:]}")
         n = len(list((res / "simulation").glob("*/nrmsd.tsv")))
-        print(f"chapter-5 stage through Snakemake ({n} muscles, {cores} cores, the 2 x {n} + 1 jobs of "
-              f"simulation_activation, simulation_models and simulation_summary): {wall:.1f} s wall")
+        print(f"chapter-5 stage through Snakemake ({n} muscles, {cores} cores, the 3 x {n} + 2 jobs of "
+              f"simulation_activation, simulation_own_models, simulation_population_models, simulation_models "
+              f"and simulation_summary): {wall:.1f} s wall")
 
 
 def main() -> None:

@@ -63,7 +63,7 @@ rule simulation_own_models:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # .test run: 262 MB peak RSS (logs/benchmark); re-measure on a full run
         runtime=2,
     params:
         folder=lambda wc: str(RAW / wc.animal),
@@ -85,7 +85,7 @@ rule simulation_population_models:
         ENV
     threads: 1
     resources:
-        mem_mb=500,
+        mem_mb=500,  # .test run: 115 MB peak RSS
         runtime=2,
     params:
         animals=simulation_animals,
