@@ -157,7 +157,9 @@ def simulation_parameter_animals(wildcards):
 def simulation_parameter_inputs(wildcards):
     """The other animals' parameters.tsv where the animal's own fit lacks a parameter, else none."""
     return [
-        str(RESULTS / "fits" / a / "parameters.tsv") for a in simulation_parameter_animals(wildcards) if a != wildcards.animal
+        str(RESULTS / "fits" / a / "parameters.tsv")
+        for a in simulation_parameter_animals(wildcards)
+        if a != wildcards.animal
     ]
 
 
