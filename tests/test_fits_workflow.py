@@ -66,7 +66,8 @@ def test_adding_an_animal_schedules_only_its_own_jobs_and_the_pooled_ones(tmp_pa
     # once C's checkpoint has run, the plan is C's extraction and fits and the pooled table only
     _snakemake("--cores", "1", *cfg, "--", str(res / "validation" / "C.status.json"))
     out = _snakemake("-n", "--cores", "1", *cfg, "--", target)
-    jobs = sorted(line.split()[1].rstrip(":") for line in out.splitlines() if line.startswith("rule "))
+    # fit_animal is a checkpoint (its result decides the chapter-5 inputs, workflow/rules/common.smk)
+    jobs = sorted(line.split()[1].rstrip(":") for line in out.splitlines() if line.startswith(("rule ", "checkpoint ")))
     wild = [line.strip() for line in out.splitlines() if line.strip().startswith("wildcards:")]
     assert jobs == ["extract_animal", "fit_animal", "population_tables"], jobs
     assert all("animal=C" in w for w in wild), wild
