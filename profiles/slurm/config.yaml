@@ -67,6 +67,8 @@ set-threads:
   report_schematics: 1
   simulation_activation: 1
   simulation_models: 1
+  simulation_own_models: 1
+  simulation_population_models: 1
   simulation_summary: 1
   stepping_figure: 1
   stepping_robustness: 1
@@ -101,6 +103,9 @@ set-resources:
   report_schematics: {mem_mb: 600, runtime: 5}
   simulation_activation: {mem_mb: 1000, runtime: 5}
   simulation_models: {mem_mb: 800, runtime: 5}
+  # perf (issue 16): the two new chapter-5 rules, from a chapter-5-only run (9 animals, load ~22), by hand
+  simulation_own_models: {mem_mb: 800, runtime: 5}
+  simulation_population_models: {mem_mb: 600, runtime: 5}
   simulation_summary: {mem_mb: 700, runtime: 5}
   stepping_figure: {mem_mb: 700, runtime: 5}
   stepping_robustness: {mem_mb: 700, runtime: 7}
