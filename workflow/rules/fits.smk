@@ -9,7 +9,8 @@ FIT_PARAMETERS = {"thesis": "parameters.tsv", "corrected": "parameters_corrected
 ]
 
 
-rule fit_animal:
+# a checkpoint: whether a parameter failed decides the inputs of the chapter-5 jobs (common.smk)
+checkpoint fit_animal:
     input:
         points=RESULTS / "extraction" / "{animal}" / "points.tsv",
         status=RESULTS / "validation" / "{animal}.status.json",
@@ -38,7 +39,7 @@ rule fit_animal_corrected:
         points=RESULTS / "extraction" / "{animal}" / "points.tsv",
         fatigue=RESULTS / "extraction" / "{animal}" / "fatigue.tsv",
         status=RESULTS / "validation" / "{animal}.status.json",
-        raw=animal_raw_files,
+        manifest=MANIFEST,
     output:
         parameters=RESULTS / "fits" / "{animal}" / "parameters_corrected.tsv",
         corrections=RESULTS / "fits" / "{animal}" / "corrections.tsv",
