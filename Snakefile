@@ -22,6 +22,7 @@ include: "workflow/rules/report.smk"
 include: "workflow/rules/stepping.smk"
 include: "workflow/rules/simulation.smk"
 include: "workflow/rules/hill_stepping.smk"
+include: "workflow/rules/population_study.smk"  # opt-in target population_study (issue 17)
 
 
 rule all:

@@ -154,3 +154,22 @@ hill_stepping:
   figure_animal: A
   figure_window_s: [1.0, 3.0]        # .test: [10.0, 13.0]
   video: {duration_s: 1.0}           # .test: 3.0
+
+population_study:
+  # opt-in target `snakemake population_study` (issue 17; docs/population-study.md): NOT in the default run.
+  # Synthetic populations from a population model of the fitted animals A-J (log-normal marginals, Gaussian
+  # copula of their rank correlations), each animal recorded by the virtual lab and analysed by chapters 3-5.
+  scale: default                     # default (this machine, minutes) | full (the cluster: profiles/slurm sets it)
+  seed: 17017                        # base seed: replicate r draws with SeedSequence(seed, spawn_key=(r,))
+  # copula pairs: `significant` = the pairs the chapter-4 Spearman test finds on the fitted animals (every
+  # other pair independent), `all` = all 45 rank correlations
+  pairs: significant
+  true_min_abs_rho: 0.5              # a pair is "true" when its generating rank correlation |rho| >= this
+  null_max_abs_rho: 0.05             # ... "null" when |rho| <= this (a finding is a false positive)
+  virtual_lab_settings: config/virtual_lab.yaml   # .test: the reduced session of .test/config/virtual_lab.yaml
+  bootstrap_replicates: 0            # the study scores point estimates; no bootstrap intervals needed
+  scales:
+    # ~30 CPU-s per synthetic animal (benchmarks/population_study_cost.py; docs/population-study.md);
+    # nested design: each replicate draws max(sizes) animals, size N uses the first N
+    default: {sizes: [3, 4], replicates: 1, note: ".test scale"}   # .test: sizes [10, 20], 2 replicates
+    full: {sizes: [3, 4], replicates: 2, note: ".test full scale"}   # .test: [10, 20, 40, 80] x 100

@@ -83,6 +83,7 @@ rule report_index:
         registered=report_index_inputs,
         pages=expand(REPORTS / "animals" / "{animal}.html", animal=ANIMALS),
         summary=RESULTS / "validation" / "summary.tsv",
+        population_study=report_population_study_inputs,
     output:
         index=REPORTS / "index.html",
         assets=directory(REPORTS / "assets"),
@@ -102,6 +103,7 @@ rule report_index:
         animals=ANIMALS,
         produced=report_produced_keys,
         settings=config.get("report", {}),
+        population_study=report_population_study_present,
     script:
         "../scripts/report_index.py"
 

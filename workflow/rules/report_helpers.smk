@@ -55,3 +55,25 @@ def report_animal_inputs(wildcards):
                 continue
             paths += [str(RESULTS / o) for o in section.outputs_for(a) if _report_produces(str(RESULTS / o))]
     return paths
+
+
+# The opt-in population study (issue 17): its pooled outputs join the index when `population_study` is a target
+# of this run (inputs: the index waits for them) or exist from an earlier run (a param only: a default run never
+# pulls the study into its DAG; the param re-makes the index once they appear).
+def _population_study_requested():
+    targets = getattr(getattr(workflow, "dag_settings", None), "targets", None) or ()
+    return "population_study" in targets
+
+
+def report_population_study_inputs(wildcards):
+    if not _population_study_requested():
+        return []
+    return [str(RESULTS / o) for o in report_registry.POPULATION_STUDY_OUTPUTS]
+
+
+def report_population_study_present(wildcards):
+    return [
+        o
+        for o in report_registry.POPULATION_STUDY_OUTPUTS
+        if _population_study_requested() or (RESULTS / o).is_file()
+    ]

@@ -315,4 +315,36 @@ properties:
     required: [conditions, configurations, duration_s, configuration_duration_s, half_dt_configurations,
                trajectory_configuration, activation_paradigm, geometry, max_level, report_levels, robustness]
     additionalProperties: false
+  population_study:
+    type: object
+    description: >-
+      opt-in target `snakemake population_study` (issue 17, docs/population-study.md): synthetic populations drawn
+      from a population model of the fitted animals, through the virtual lab and chapters 3-5
+    properties:
+      scale: {type: string, enum: [default, full], description: which entry of scales runs}
+      seed: {type: integer, minimum: 0, description: "base seed: replicate r uses SeedSequence(seed, spawn_key=(r,))"}
+      pairs: {type: string, enum: [significant, all], description: copula pairs (significant on the fitted animals, or all 45)}
+      true_min_abs_rho: {type: number, exclusiveMinimum: 0, maximum: 1}
+      null_max_abs_rho: {type: number, minimum: 0, exclusiveMaximum: 1}
+      virtual_lab_settings: {type: string, description: virtual-lab settings file of the synthetic sessions}
+      bootstrap_replicates: {type: integer, minimum: 0}
+      scales:
+        type: object
+        properties:
+          default: {$ref: "#/$defs/population_study_scale"}
+          full: {$ref: "#/$defs/population_study_scale"}
+        required: [default, full]
+        additionalProperties: false
+    required: [scale, seed, pairs, true_min_abs_rho, null_max_abs_rho, virtual_lab_settings, bootstrap_replicates,
+               scales]
+    additionalProperties: false
+$defs:
+  population_study_scale:
+    type: object
+    properties:
+      sizes: {type: array, items: {type: integer, minimum: 3}, minItems: 1, description: subsample sizes N (nested)}
+      replicates: {type: integer, minimum: 1}
+      note: {type: string, description: what the scale is for (shown in the figure and the protocol table)}
+    required: [sizes, replicates, note]
+    additionalProperties: false
 required: [raw_data_dir, results_dir, reports_dir, validation]

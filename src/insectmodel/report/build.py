@@ -274,6 +274,20 @@ def _other_outputs(results_dir: Path, assets_dir: Path, assets_rel: str) -> dict
     return {"figures": figures, "tables": tables}
 
 
+def _population_study(results_dir: Path, assets_dir: Path, assets_rel: str) -> dict | None:
+    """The opt-in population study's figure and tables (issue 17), or None where it has not run."""
+    fig = results_dir / registry.POPULATION_STUDY_FIGURE
+    if not fig.is_file():
+        return None
+    tables = []
+    for name, title in registry.POPULATION_STUDY_TABLES:
+        p = fig.parent / name
+        if p.is_file():
+            tables.append({"name": name, "title": title, "table": table_view(compare.read_table(p))})
+    return {"figure": f"{assets_rel}/{_copy(fig, assets_dir, 'population_study_power.png')}",
+            "svg": _svg_link(fig, assets_dir, assets_rel, "population_study_power.svg"), "tables": tables}
+
+
 def _reset_dir(path: Path) -> None:
     if path.exists():
         shutil.rmtree(path)
@@ -331,6 +345,7 @@ def build_index(results_dir: Path | str, raw_dir: Path | str, out_html: Path | s
                                if validation_summary.is_file() else None),
         "other": _other_outputs(results_dir, assets_dir, assets_rel),
         "tolerances": _tolerance_rows(report_config),
+        "population_study": _population_study(results_dir, assets_dir, assets_rel),
     }
     html = environment().get_template("index.html").render(**context)
     out_html.parent.mkdir(parents=True, exist_ok=True)

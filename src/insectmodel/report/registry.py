@@ -367,3 +367,19 @@ def validate_registry() -> None:
             raise ValueError(f"{it.key}: compare='keyed' needs a Keyed spec (and only then)")
         if it.chapter not in CHAPTERS or it.stage not in STAGES:
             raise ValueError(f"{it.key}: unknown chapter or stage")
+
+
+# ---- opt-in studies (not thesis items) ------------------------------------------------------------------------
+# The population study of issue 17 (`snakemake population_study`; docs/population-study.md): shown in its own
+# section of the index when its pooled outputs exist (paths relative to the results folder).
+POPULATION_STUDY_FIGURE = "population_study/summary/power.png"
+POPULATION_STUDY_TABLES = (
+    ("power.tsv", "Detection probability per N of every pair, and of any false (null) pair"),
+    ("order_summary.tsv", "How often the four chapter-5 configurations keep the thesis's NRMSD order"),
+    ("spread.tsv", "Spread of each Table 4.1 parameter per N (SD of log|x|, fold-variation)"),
+    ("model_pairs.tsv", "Population model: rank correlations of the fitted animals and of the generating copula"),
+    ("model_marginals.tsv", "Population model: log-normal marginals"),
+    ("protocol.tsv", "What was run (scale, sizes, replicates, protocol)"),
+)
+POPULATION_STUDY_OUTPUTS = (POPULATION_STUDY_FIGURE,) + tuple(
+    f"population_study/summary/{name}" for name, _ in POPULATION_STUDY_TABLES)

@@ -1,0 +1,231 @@
+# Opt-in target `snakemake population_study` (issue 17; docs/population-study.md): how many animals does the
+# thesis's design need? A population model of the fitted animals (log-normal marginals, Gaussian copula of their
+# rank correlations) -> per replicate one drawn population of N_max synthetic animals -> each animal through the
+# virtual lab (raw recordings) and the analysis of chapters 3-5, which reads only those recordings -> pooled:
+# Spearman detection power per N (nested subsamples: the first N animals), parameter spread, NRMSD order of the
+# four configurations. Not part of the default target. Size: config population_study (scale default | full;
+# profiles/slurm selects full). Per-animal rules are grouped for the cluster in profiles/slurm/config.yaml.
+from insectmodel.population.study_jobs import replicate_seed, study_settings
+from insectmodel.population.synthetic import animal_ids
+
+POP = study_settings(config)
+PSD = RESULTS / "population_study"
+POP_REPLICATES = [str(r) for r in range(int(POP["replicates"]))]
+POP_ANIMALS = animal_ids(POP["n_max"])
+POP_SUMMARY = {
+    k: str(PSD / "summary" / f"{k}.tsv")
+    for k in ("detections", "power", "spread", "nrmsd_order", "order_summary", "animals", "protocol")
+}
+
+
+wildcard_constraints:
+    rep="[0-9]+",
+
+
+def _pop_rep(wc):
+    return PSD / f"rep_{wc.rep}"
+
+
+def _pop_per_animal(pattern):
+    """Input function: `pattern` (with {rep} and {a}) over every synthetic animal of the replicate."""
+    return lambda wc: [str(pattern).format(rep=wc.rep, a=a) for a in POP_ANIMALS]
+
+
+def _pop_all(pattern):
+    return [str(pattern).format(rep=r, a=a) for r in POP_REPLICATES for a in POP_ANIMALS]
+
+
+rule population_study_model:
+    """Population model of the fitted animals (results/fits/<animal>/parameters.tsv)."""
+    input:
+        parameters=per_valid_animal(str(RESULTS / "fits" / "{animal}" / "parameters.tsv")),
+    output:
+        model=PSD / "model.json",
+        marginals=PSD / "summary" / "model_marginals.tsv",
+        pairs=PSD / "summary" / "model_pairs.tsv",
+    log:
+        "logs/population_study/model.log",
+    benchmark:
+        "logs/benchmark/population_study_model.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    params:
+        pairs=POP["pairs"],
+        true_min_abs_rho=POP["true_min_abs_rho"],
+        null_max_abs_rho=POP["null_max_abs_rho"],
+    script:
+        "../scripts/population_study_model.py"
+
+
+rule population_study_draw:
+    """One replicate's synthetic population (the generator's ground truth: only the virtual lab reads it)."""
+    input:
+        model=PSD / "model.json",
+    output:
+        population=PSD / "rep_{rep}" / "ground_truth" / "population.tsv",
+    log:
+        "logs/population_study/draw_{rep}.log",
+    benchmark:
+        "logs/benchmark/population_study_draw/{rep}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    params:
+        n=POP["n_max"],
+        seed=lambda wc: replicate_seed(POP["seed"], int(wc.rep)),
+    script:
+        "../scripts/population_study_draw.py"
+
+
+rule population_study_virtual_lab:
+    """The virtual lab's session of one synthetic animal: its raw recordings."""
+    input:
+        population=PSD / "rep_{rep}" / "ground_truth" / "population.tsv",
+        settings=POP["virtual_lab_settings"],
+    output:
+        directory(PSD / "rep_{rep}" / "raw_data" / "{animal}"),
+    log:
+        "logs/population_study/{rep}/virtual_lab_{animal}.log",
+    benchmark:
+        "logs/benchmark/population_study_virtual_lab/{rep}_{animal}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=800,
+        runtime=5,
+    params:
+        code_sha256=VL_CODE_SHA256,
+    script:
+        "../scripts/population_study_virtual_lab.py"
+
+
+rule population_study_fit:
+    """Validation, extraction and fits of one synthetic animal from its raw recordings only."""
+    input:
+        raw=PSD / "rep_{rep}" / "raw_data" / "{animal}",
+    output:
+        validation=PSD / "rep_{rep}" / "validation" / "{animal}.tsv",
+        validation_status=PSD / "rep_{rep}" / "validation" / "{animal}.status.json",
+        points=PSD / "rep_{rep}" / "fits" / "{animal}" / "points.tsv",
+        parameters=PSD / "rep_{rep}" / "fits" / "{animal}" / "parameters.tsv",
+        quality=PSD / "rep_{rep}" / "fits" / "{animal}" / "quality.tsv",
+        status=PSD / "rep_{rep}" / "fits" / "{animal}" / "status.json",
+    log:
+        "logs/population_study/{rep}/fit_{animal}.log",
+    benchmark:
+        "logs/benchmark/population_study_fit/{rep}_{animal}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=600,
+        runtime=5,
+    script:
+        "../scripts/population_study_fit.py"
+
+
+rule population_study_activation:
+    """Chapter-5 activation dynamics of one synthetic animal."""
+    input:
+        raw=PSD / "rep_{rep}" / "raw_data" / "{animal}",
+        status=PSD / "rep_{rep}" / "fits" / "{animal}" / "status.json",
+        validation_status=PSD / "rep_{rep}" / "validation" / "{animal}.status.json",
+        all_params=_pop_per_animal(PSD / "rep_{rep}" / "fits" / "{a}" / "parameters.tsv"),
+        all_status=_pop_per_animal(PSD / "rep_{rep}" / "fits" / "{a}" / "status.json"),
+    output:
+        trials=PSD / "rep_{rep}" / "chapter_5" / "{animal}" / "activation_trials.tsv",
+        paradigms=PSD / "rep_{rep}" / "chapter_5" / "{animal}" / "activation_paradigms.tsv",
+        status=PSD / "rep_{rep}" / "chapter_5" / "{animal}" / "status.json",
+    log:
+        "logs/population_study/{rep}/activation_{animal}.log",
+    benchmark:
+        "logs/benchmark/population_study_activation/{rep}_{animal}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        animals=POP_ANIMALS,
+        rep_dir=_pop_rep,
+    script:
+        "../scripts/population_study_activation.py"
+
+
+rule population_study_models:
+    """One synthetic animal in the four chapter-5 configurations, for every N it belongs to."""
+    input:
+        raw=PSD / "rep_{rep}" / "raw_data" / "{animal}",
+        params=_pop_per_animal(PSD / "rep_{rep}" / "fits" / "{a}" / "parameters.tsv"),
+        paradigms=_pop_per_animal(PSD / "rep_{rep}" / "chapter_5" / "{a}" / "activation_paradigms.tsv"),
+        ch5_status=_pop_per_animal(PSD / "rep_{rep}" / "chapter_5" / "{a}" / "status.json"),
+    output:
+        nrmsd=PSD / "rep_{rep}" / "chapter_5" / "{animal}" / "nrmsd.tsv",
+    log:
+        "logs/population_study/{rep}/models_{animal}.log",
+    benchmark:
+        "logs/benchmark/population_study_models/{rep}_{animal}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=800,
+        runtime=5,
+    params:
+        animals=POP_ANIMALS,
+        sizes=POP["sizes"],
+        rep_dir=_pop_rep,
+    script:
+        "../scripts/population_study_models.py"
+
+
+rule population_study_summary:
+    """Pooled: detection power per N, parameter spread, NRMSD order, the power figure."""
+    input:
+        model=PSD / "model.json",
+        pairs=PSD / "summary" / "model_pairs.tsv",
+        parameters=_pop_all(PSD / "rep_{rep}" / "fits" / "{a}" / "parameters.tsv"),
+        status=_pop_all(PSD / "rep_{rep}" / "fits" / "{a}" / "status.json"),
+        nrmsd=_pop_all(PSD / "rep_{rep}" / "chapter_5" / "{a}" / "nrmsd.tsv"),
+        ch5_status=_pop_all(PSD / "rep_{rep}" / "chapter_5" / "{a}" / "status.json"),
+    output:
+        **POP_SUMMARY,
+        figure=report(
+            str(PSD / "summary" / "power.png"), caption="../report/population_study.rst", category="Population study"
+        ),
+        figure_svg=str(PSD / "summary" / "power.svg"),
+    log:
+        "logs/population_study/summary.log",
+    benchmark:
+        "logs/benchmark/population_study_summary.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=600,
+        runtime=5,
+    params:
+        replicates=POP_REPLICATES,
+        animals=POP_ANIMALS,
+        sizes=POP["sizes"],
+        psd=str(PSD),
+        protocol={k: v for k, v in POP.items()},
+    script:
+        "../scripts/population_study_summary.py"
+
+
+rule population_study:
+    """Opt-in target: the population study's pooled outputs and the HTML report that shows them."""
+    input:
+        **POP_SUMMARY,
+        figure=PSD / "summary" / "power.png",
+        index=REPORTS / "index.html",
