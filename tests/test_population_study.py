@@ -15,7 +15,15 @@ from insectmodel import reference
 from insectmodel.muscle.parameters import TABLE_4_1_COLUMNS
 from insectmodel.population import study as ST
 from insectmodel.population import synthetic as S
-from insectmodel.population.study_jobs import CH5_CONFIGURATIONS, replicate_seed, study_settings, summarise
+from insectmodel.population.study_jobs import (
+    CH5_CONFIGURATIONS,
+    gather_activation,
+    gather_fits,
+    hill_with_fallback,
+    replicate_seed,
+    study_settings,
+    summarise,
+)
 
 P = list(TABLE_4_1_COLUMNS)
 
@@ -207,6 +215,9 @@ def _prepared_study(tmp_path, model):
             cd.mkdir(parents=True)
             (cd / "status.json").write_text(json.dumps({"animal": a, "ok": not failed,
                                                         "reason": "not fitted" if failed else ""}))
+            pd.DataFrame({"animal": a, "paradigm": ["IM_all", "IT_phys"], "n_trials": 3, "tau_s": [0.04, 0.05],
+                          "scaling": [5.0, 6.0]}).iloc[: 0 if failed else 2].to_csv(cd / "paradigms.tsv", sep="\t",
+                                                                                  index=False)
             rows = []
             if not failed:
                 for n in (3, 4):
@@ -217,9 +228,14 @@ def _prepared_study(tmp_path, model):
             pd.DataFrame(rows, columns=["replicate_animal", "N", "animal", "configuration", "trial_id", "paradigm",
                                         "condition", "nrmsd_pct"]).to_csv(cd / "nrmsd.tsv", sep="\t", index=False)
             for key, path in (("parameters", fd / "parameters.tsv"), ("status", fd / "status.json"),
-                              ("nrmsd", cd / "nrmsd.tsv"), ("ch5_status", cd / "status.json")):
-                rep[key][a] = path
-        reps[r] = rep
+                              ("nrmsd", cd / "nrmsd.tsv"), ("ch5_status", cd / "status.json"),
+                              ("paradigms", cd / "paradigms.tsv")):
+                rep.setdefault(key, {})[a] = path
+        fits = gather_fits(animals, rep["parameters"], rep["status"], d / "fits.tsv")
+        assert fits["usable"].tolist() == [True, True, True, r == 0]
+        act = gather_activation(animals, rep["paradigms"], rep["ch5_status"], d / "activation.tsv")
+        assert act.loc[0, "tau_it_s"] == 0.05 and act["ok"].sum() == (4 if r == 0 else 3)
+        reps[r] = {"fits": d / "fits.tsv", "activation": d / "activation.tsv", "nrmsd": list(rep["nrmsd"].values())}
     return reps
 
 
@@ -275,3 +291,17 @@ def test_the_index_shows_the_population_study_only_where_it_ran(tmp_path):
     view = build._population_study(results, assets, "assets")
     assert view["figure"] == "assets/population_study_power.png" and (assets / "population_study_power.png").is_file()
     assert [t["name"] for t in view["tables"]] == ["power.tsv"]
+
+
+def test_a_parameter_a_fit_did_not_give_is_the_replicate_mean_and_recorded():
+    fits = pd.DataFrame({"animal": ["S001", "S002", "S003"], "usable": [True, True, False], "reason": ""})
+    for k, p in enumerate(P):
+        fits[p] = [1.0 + k, 3.0 + k, 100.0]
+    fits["c_neg"] = [-1.0, -2.0, -100.0]
+    fits.loc[0, "v0"] = np.nan
+    hill, subst = hill_with_fallback(fits, "S001")
+    assert hill.v0 == pytest.approx(fits.loc[1, "v0"])  # the unusable S003 is no donor
+    assert [r["parameter"] for r in subst] == ["v0"]
+    fits["v0"] = np.nan
+    with pytest.raises(ValueError, match="parameter v0: no animal of the replicate"):
+        hill_with_fallback(fits, "S002")

@@ -132,14 +132,35 @@ rule population_study_fit:
         "../scripts/population_study_fit.py"
 
 
+rule population_study_gather_fits:
+    """Pooled per replicate: every animal's fitted parameters and status in one table (animal order)."""
+    input:
+        params=_pop_per_animal(PSD / "rep_{rep}" / "fits" / "{a}" / "parameters.tsv"),
+        status=_pop_per_animal(PSD / "rep_{rep}" / "fits" / "{a}" / "status.json"),
+    output:
+        fits=PSD / "rep_{rep}" / "fits.tsv",
+    log:
+        "logs/population_study/{rep}/gather_fits.log",
+    benchmark:
+        "logs/benchmark/population_study_gather_fits/{rep}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    params:
+        animals=POP_ANIMALS,
+    script:
+        "../scripts/population_study_gather_fits.py"
+
+
 rule population_study_activation:
     """Chapter-5 activation dynamics of one synthetic animal."""
     input:
         raw=PSD / "rep_{rep}" / "raw_data" / "{animal}",
-        status=PSD / "rep_{rep}" / "fits" / "{animal}" / "status.json",
         validation_status=PSD / "rep_{rep}" / "validation" / "{animal}.status.json",
-        all_params=_pop_per_animal(PSD / "rep_{rep}" / "fits" / "{a}" / "parameters.tsv"),
-        all_status=_pop_per_animal(PSD / "rep_{rep}" / "fits" / "{a}" / "status.json"),
+        fits=PSD / "rep_{rep}" / "fits.tsv",
     output:
         trials=PSD / "rep_{rep}" / "chapter_5" / "{animal}" / "activation_trials.tsv",
         paradigms=PSD / "rep_{rep}" / "chapter_5" / "{animal}" / "activation_paradigms.tsv",
@@ -155,19 +176,40 @@ rule population_study_activation:
         mem_mb=1000,
         runtime=5,
     params:
-        animals=POP_ANIMALS,
         rep_dir=_pop_rep,
     script:
         "../scripts/population_study_activation.py"
+
+
+rule population_study_gather_activation:
+    """Pooled per replicate: every animal's chapter-5 activation dynamics (IM_all, IT_phys) in one table."""
+    input:
+        paradigms=_pop_per_animal(PSD / "rep_{rep}" / "chapter_5" / "{a}" / "activation_paradigms.tsv"),
+        status=_pop_per_animal(PSD / "rep_{rep}" / "chapter_5" / "{a}" / "status.json"),
+    output:
+        activation=PSD / "rep_{rep}" / "activation.tsv",
+    log:
+        "logs/population_study/{rep}/gather_activation.log",
+    benchmark:
+        "logs/benchmark/population_study_gather_activation/{rep}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    params:
+        animals=POP_ANIMALS,
+    script:
+        "../scripts/population_study_gather_activation.py"
 
 
 rule population_study_models:
     """One synthetic animal in the four chapter-5 configurations, for every N it belongs to."""
     input:
         raw=PSD / "rep_{rep}" / "raw_data" / "{animal}",
-        params=_pop_per_animal(PSD / "rep_{rep}" / "fits" / "{a}" / "parameters.tsv"),
-        paradigms=_pop_per_animal(PSD / "rep_{rep}" / "chapter_5" / "{a}" / "activation_paradigms.tsv"),
-        ch5_status=_pop_per_animal(PSD / "rep_{rep}" / "chapter_5" / "{a}" / "status.json"),
+        fits=PSD / "rep_{rep}" / "fits.tsv",
+        activation=PSD / "rep_{rep}" / "activation.tsv",
     output:
         nrmsd=PSD / "rep_{rep}" / "chapter_5" / "{animal}" / "nrmsd.tsv",
     log:
@@ -181,7 +223,6 @@ rule population_study_models:
         mem_mb=800,
         runtime=5,
     params:
-        animals=POP_ANIMALS,
         sizes=POP["sizes"],
         rep_dir=_pop_rep,
     script:
@@ -193,10 +234,9 @@ rule population_study_summary:
     input:
         model=PSD / "model.json",
         pairs=PSD / "summary" / "model_pairs.tsv",
-        parameters=_pop_all(PSD / "rep_{rep}" / "fits" / "{a}" / "parameters.tsv"),
-        status=_pop_all(PSD / "rep_{rep}" / "fits" / "{a}" / "status.json"),
+        fits=expand(PSD / "rep_{rep}" / "fits.tsv", rep=POP_REPLICATES),
+        activation=expand(PSD / "rep_{rep}" / "activation.tsv", rep=POP_REPLICATES),
         nrmsd=_pop_all(PSD / "rep_{rep}" / "chapter_5" / "{a}" / "nrmsd.tsv"),
-        ch5_status=_pop_all(PSD / "rep_{rep}" / "chapter_5" / "{a}" / "status.json"),
     output:
         **POP_SUMMARY,
         figure=report(

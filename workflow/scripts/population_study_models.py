@@ -3,9 +3,7 @@ from insectmodel.logs import script_logging
 from insectmodel.population.study_jobs import chapter_5_models, study_config
 
 with script_logging(snakemake.log[0]) as log:
-    animals = list(snakemake.params.animals)
     cfg = study_config(snakemake.config, snakemake.params.rep_dir)
-    df = chapter_5_models(snakemake.input.raw, snakemake.wildcards.animal, animals, list(snakemake.params.sizes),
-                          dict(zip(animals, snakemake.input.params)), dict(zip(animals, snakemake.input.paradigms)),
-                          dict(zip(animals, snakemake.input.ch5_status)), cfg, snakemake.output.nrmsd)
+    df = chapter_5_models(snakemake.input.raw, snakemake.wildcards.animal, list(snakemake.params.sizes),
+                          snakemake.input.fits, snakemake.input.activation, cfg, snakemake.output.nrmsd)
     log.info("%s: %d NRMSD rows", snakemake.wildcards.animal, len(df))

@@ -170,49 +170,129 @@ def _usable(status_path: Path | str) -> bool:
     return bool(s.get("fitted")) and bool(s.get("valid"))
 
 
-def chapter_5_activation(folder: Path | str, animal: str, status_path: Path | str,
-                         all_params: Mapping[str, str], all_status: Mapping[str, str], config: Mapping[str, Any],
-                         out_trials: Path | str, out_paradigms: Path | str, out_status: Path | str) -> dict:
-    """Chapter-5 activation dynamics of one synthetic animal (the project's per-trial optimisation). A
-    parameter the animal's fit did not give is the mean of the study animals that have it (recorded)."""
-    from insectmodel.simulation.pipeline import run_activation
+def gather_fits(animals: Sequence[str], params: Mapping[str, str], status: Mapping[str, str],
+                out_tsv: Path | str) -> pd.DataFrame:
+    """One replicate's fitted parameters in animal order (one row per animal, NaN where a fit gave no value),
+    with the analysis status: the single file the chapter-5 jobs read (linear, not quadratic, in N)."""
+    from insectmodel.fitting import load_parameter_table
 
-    status = {"animal": animal, "ok": False, "reason": ""}
-    if not _usable(status_path):
-        status["reason"] = "not fitted: " + json.loads(Path(status_path).read_text()).get("reason", "")
-        pd.DataFrame(columns=["animal", "paradigm"]).to_csv(out_trials, **TSV)
-        pd.DataFrame(columns=["animal", "paradigm", "n_trials", "tau_s", "scaling"]).to_csv(out_paradigms, **TSV)
+    rows = []
+    for a in animals:
+        st = json.loads(Path(status[a]).read_text())
+        t = load_parameter_table(params[a]).set_index("parameter")["value"]
+        rows.append(dict(animal=a, usable=bool(st.get("valid")) and bool(st.get("fitted")),
+                         reason=str(st.get("reason", "")), **{k: float(t.get(k, math.nan)) for k in TABLE_4_1_COLUMNS}))
+    df = pd.DataFrame(rows, columns=["animal", "usable", "reason", *TABLE_4_1_COLUMNS])
+    df.to_csv(out_tsv, sep="\t", index=False, float_format="%.17g", lineterminator="\n")
+    return df
+
+
+def hill_with_fallback(fits: pd.DataFrame, animal: str):
+    """The animal's HillParameters; a parameter its fit did not give is the mean over the usable animals of the
+    replicate that have it (returned as substitution rows: nothing is filled in silently)."""
+    from insectmodel.muscle import HillParameters
+
+    f = fits.set_index("animal")
+    donors = f[f["usable"].astype(bool)]
+    vals, subst = {}, []
+    for k in TABLE_4_1_COLUMNS:
+        v = float(f.loc[animal, k])
+        if not math.isfinite(v):
+            d = donors[k].dropna()
+            if d.empty:
+                raise ValueError(f"parameter {k}: no animal of the replicate has a fitted value")
+            v = float(d.mean())
+            subst.append(dict(animal=animal, parameter=k, value=v, source=f"mean of {len(d)} animals of the replicate"))
+        vals[k] = v
+    return HillParameters(**vals), subst
+
+
+def chapter_5_activation(folder: Path | str, animal: str, fits_tsv: Path | str, config: Mapping[str, Any],
+                         out_trials: Path | str, out_paradigms: Path | str, out_status: Path | str) -> dict:
+    """Chapter-5 activation dynamics of one synthetic animal: the project's per-trial optimisation
+    (:func:`insectmodel.simulation.optimise.optimise_trials`, as :func:`insectmodel.simulation.pipeline.run_activation`)
+    with the animal's fitted Hill model."""
+    from insectmodel.simulation.model import ModelParams
+    from insectmodel.simulation.optimise import SearchSettings, optimise_trials, paradigm_summary
+    from insectmodel.simulation.pipeline import damping_of, settings, trials_of
+
+    fits = pd.read_csv(fits_tsv, sep="\t", dtype={"animal": str})
+    row = fits.set_index("animal").loc[animal]
+    status = {"animal": animal, "ok": False, "reason": "", "substituted": []}
+    empty_t = pd.DataFrame(columns=["animal", "paradigm"])
+    empty_p = pd.DataFrame(columns=["animal", "paradigm", "n_trials", "tau_s", "scaling"])
+    if not bool(row["usable"]):
+        status["reason"] = "not fitted: " + str(row["reason"])
+        _write(empty_t, out_trials)
+        _write(empty_p, out_paradigms)
     else:
-        donors = {a: p for a, p in all_params.items() if _usable(all_status[a])}
         try:
-            run_activation(folder, all_params[animal], config, out_trials, out_paradigms, log, all_params=donors)
-            status["ok"] = True
+            hill, subst = hill_with_fallback(fits, animal)
+            status["substituted"] = subst
+            for r in subst:
+                log.warning("%s: %s not fitted; using the %s = %g", animal, r["parameter"], r["source"], r["value"])
+            s = settings(config)
+            per_trial = optimise_trials(trials_of(folder, s), ModelParams.from_hill(hill), damping_of(s),
+                                        SearchSettings.from_config(s), log)
+            per_trial = per_trial.sort_values(["paradigm", "order"]).reset_index(drop=True)
+            _write(per_trial, out_trials)
+            par = paradigm_summary(per_trial)
+            _write(par, out_paradigms)
+            need = {"IM_all", "IT_phys"} - set(par["paradigm"])
+            if need:
+                status["reason"] = "no " + ", ".join(sorted(need)) + " activation dynamics (chapter-5 trials missing)"
+            else:
+                status["ok"] = True
         except (ValueError, KeyError) as exc:
             status["reason"] = f"chapter-5 activation failed: {type(exc).__name__}: {exc}"
             log.error("%s: %s", animal, traceback.format_exc())
-            pd.DataFrame(columns=["animal", "paradigm"]).to_csv(out_trials, **TSV)
-            pd.DataFrame(columns=["animal", "paradigm", "n_trials", "tau_s", "scaling"]).to_csv(out_paradigms, **TSV)
+            _write(empty_t, out_trials)
+            _write(empty_p, out_paradigms)
     _write_json(status, out_status)
     return status
 
 
-def chapter_5_models(folder: Path | str, animal: str, animals: Sequence[str], sizes: Sequence[int],
-                     params: Mapping[str, str], paradigms: Mapping[str, str], ch5_status: Mapping[str, str],
-                     config: Mapping[str, Any], out_nrmsd: Path | str) -> pd.DataFrame:
+AD_COLUMNS = ("tau_im_s", "scaling_im", "tau_it_s", "scaling_it")
+
+
+def gather_activation(animals: Sequence[str], paradigms: Mapping[str, str], status: Mapping[str, str],
+                      out_tsv: Path | str) -> pd.DataFrame:
+    """One replicate's chapter-5 activation dynamics (IM_all and IT_phys tau and scaling) per animal."""
+    rows = []
+    for a in animals:
+        st = json.loads(Path(status[a]).read_text())
+        r = dict(animal=a, ok=bool(st.get("ok")), reason=str(st.get("reason", "")),
+                 **{c: math.nan for c in AD_COLUMNS})
+        if r["ok"]:
+            d = pd.read_csv(paradigms[a], sep="\t").set_index("paradigm")
+            r.update(tau_im_s=float(d.loc["IM_all", "tau_s"]), scaling_im=float(d.loc["IM_all", "scaling"]),
+                     tau_it_s=float(d.loc["IT_phys", "tau_s"]), scaling_it=float(d.loc["IT_phys", "scaling"]))
+        rows.append(r)
+    df = pd.DataFrame(rows, columns=["animal", "ok", "reason", *AD_COLUMNS])
+    df.to_csv(out_tsv, sep="\t", index=False, float_format="%.17g", lineterminator="\n")
+    return df
+
+
+def chapter_5_models(folder: Path | str, animal: str, sizes: Sequence[int], fits_tsv: Path | str,
+                     activation_tsv: Path | str, config: Mapping[str, Any], out_nrmsd: Path | str) -> pd.DataFrame:
     """One synthetic animal's chapter-5 trials in the four configurations (Fig 5.1) for every subsample size
-    N it belongs to (it is animal i of the replicate: sizes N > i); the averages are over the N animals with
-    chapter-5 models. Writes one row per (N, configuration, trial)."""
-    from insectmodel.simulation.configurations import configuration_models
-    from insectmodel.simulation.pipeline import damping_of, own_models, settings, simulate_models, trials_of
+    N it belongs to (it is animal i of the replicate: sizes N > i); the averages are over those of the first N
+    animals that have chapter-5 models. Writes one row per (N, configuration, trial)."""
+    from insectmodel.simulation.configurations import ActivationDynamics, MuscleModel, configuration_models
+    from insectmodel.simulation.pipeline import damping_of, settings, simulate_models, trials_of
 
     cols = ["replicate_animal", "N", "animal", "configuration", "trial_id", "paradigm", "condition", "nrmsd_pct"]
-    ok = [a for a in animals if json.loads(Path(ch5_status[a]).read_text()).get("ok")]
-    idx = list(animals).index(animal)
+    fits = pd.read_csv(fits_tsv, sep="\t", dtype={"animal": str})
+    act = pd.read_csv(activation_tsv, sep="\t", dtype={"animal": str}).set_index("animal")
+    animals = list(fits["animal"])
+    ok = [a for a in animals if bool(act.loc[a, "ok"])]
+    idx = animals.index(animal)
     if animal not in ok:
         df = pd.DataFrame(columns=cols)
         _write(df, out_nrmsd)
         return df
-    own, subst = own_models({a: params[a] for a in ok}, {a: paradigms[a] for a in ok}, log)
+    own = {a: MuscleModel(hill_with_fallback(fits, a)[0],
+                          ActivationDynamics(*(float(act.loc[a, c]) for c in AD_COLUMNS))) for a in ok}
     s = settings(config)
     trials = trials_of(folder, s)
     models = {"muscle_specific": own[animal]}
@@ -241,11 +321,10 @@ def chapter_5_models(folder: Path | str, animal: str, animals: Sequence[str], si
 # --------------------------------------------------------------------------------------------------- pooled
 def summarise(model_json: Path | str, pair_classes_tsv: Path | str, replicates: Mapping[int, Mapping[str, Any]],
               sizes: Sequence[int], out: Mapping[str, str], protocol_note: str = "") -> dict[str, pd.DataFrame]:
-    """Pooled tables and the power figure. ``replicates``: r -> {"animals": [...], "parameters": {animal:
-    path}, "status": {animal: path}, "nrmsd": {animal: path}, "ch5_status": {animal: path}}."""
+    """Pooled tables and the power figure. ``replicates``: r -> {"fits": gathered fits table,
+    "activation": gathered activation table, "nrmsd": [per-animal NRMSD tables]}."""
     from insectmodel import reference
     from insectmodel.population import study as ST
-    from insectmodel.population import tables as T
     from insectmodel.population.figures_study import power_figure
 
     model = S.read_model(model_json)
@@ -253,16 +332,18 @@ def summarise(model_json: Path | str, pair_classes_tsv: Path | str, replicates: 
     fitted, nrmsd, animal_rows = {}, [], []
     for r in sorted(replicates):
         rep = replicates[r]
-        tables = T.read_parameter_tables({a: rep["parameters"][a] for a in rep["animals"]})
-        m = T.parameter_matrix(tables).loc[list(rep["animals"])]
+        f = pd.read_csv(rep["fits"], sep="\t", dtype={"animal": str})
+        a5 = pd.read_csv(rep["activation"], sep="\t", dtype={"animal": str}).set_index("animal")
+        m = f.set_index("animal")[list(TABLE_4_1_COLUMNS)].astype(float)
         fitted[r] = m
-        for a in rep["animals"]:
-            st = json.loads(Path(rep["status"][a]).read_text())
-            c5 = json.loads(Path(rep["ch5_status"][a]).read_text())
-            animal_rows.append(dict(replicate=r, animal=a, valid=st["valid"], fitted=st["fitted"],
-                                    n_parameters=int(m.loc[a].notna().sum()), chapter_5=bool(c5["ok"]),
-                                    reason="; ".join(x for x in (st.get("reason", ""), c5.get("reason", "")) if x)))
-            d = pd.read_csv(rep["nrmsd"][a], sep="\t")
+        for row in f.itertuples():
+            reason = "; ".join(str(x) for x in (row.reason, a5.loc[row.animal, "reason"])
+                               if isinstance(x, str) and x and x != "nan")
+            animal_rows.append(dict(replicate=r, animal=row.animal, fitted=bool(row.usable),
+                                    n_parameters=int(m.loc[row.animal].notna().sum()),
+                                    chapter_5=bool(a5.loc[row.animal, "ok"]), reason=reason))
+        for p in rep["nrmsd"]:
+            d = pd.read_csv(p, sep="\t", dtype={"animal": str})
             if len(d):
                 nrmsd.append(d.assign(replicate=r))
     det = ST.detections(fitted, sizes, classes)
