@@ -12,6 +12,9 @@ memory, and the threads / mem_mb / runtime that follow by insectmodel.cluster.Re
 "BEGIN measured" / "END measured" markers of profiles/slurm/config.yaml. A rule without a measured job
 makes the script fail (nothing is guessed); with --partial it is listed as not measured, without a
 request, so that the profile's default-resources apply to it until a complete run is measured.
+--only PREFIX measures just the rules whose names start with PREFIX (e.g. population_study, an opt-in target
+that a default run does not make) from the run in --workdir and merges them into the existing table and
+block, leaving every other rule's measurement as it was.
 """
 
 from __future__ import annotations
@@ -76,12 +79,17 @@ def main() -> int:
     ap.add_argument("--write", action="store_true", help="write the table and the profile block")
     ap.add_argument("--partial", action="store_true",
                     help="allow rules without a measured job: they are listed as not measured, without a request")
+    ap.add_argument("--only", default=None, metavar="PREFIX",
+                    help="measure only the rules starting with PREFIX and merge them into the existing table")
     args = ap.parse_args()
     workdir = Path(args.workdir).resolve()
 
     jobs = read_job_records(workdir)
     table = rule_table(jobs)
     rules = all_rules(workdir)
+    if args.only:
+        rules = [r for r in rules if r.startswith(args.only)]
+        jobs = jobs[jobs["rule"].isin(rules)]
     table = table[table["rule"].isin(rules)]
     measured = set(table.loc[(table["measured"] > 0) & table["max_rss_mib"].notna(), "rule"])
     missing = sorted(set(rules) - measured)
@@ -111,12 +119,24 @@ def main() -> int:
             "Per-job numbers: profiles/slurm/measured_resources.tsv",
         ]
         out = req[cols].astype({"jobs": int})
-        TABLE.write_text(out.to_csv(sep="\t", index=False, float_format="%.6g", lineterminator="\n"))
         text = PROFILE.read_text()
         if BEGIN not in text or END not in text:
             raise SystemExit(f"{PROFILE}: no '{BEGIN}' ... '{END}' block to replace")
         head, rest = text.split(BEGIN, 1)
-        tail = rest.split(END, 1)[1].lstrip("\n")
+        block, tail = rest.split(END, 1)
+        tail = tail.lstrip("\n")
+        if args.only:
+            # keep every other rule's measurement and the block's own provenance; add this one's
+            old = pd.read_csv(TABLE, sep="\t")
+            old = old[~old["rule"].str.startswith(args.only)]
+            out = pd.concat([old, out], ignore_index=True).sort_values("rule", kind="mergesort")
+            out = out.astype({"jobs": int}).reset_index(drop=True)
+            prev = [ln[2:] for ln in block.splitlines()[1:] if ln.startswith("# ") and not ln.startswith("# NOT MEASURED")
+                    and not ln.startswith(f"# {args.only}* ")]
+            provenance = prev + [f"{args.only}* rules: measured {stamp} on {platform.node()} from the {len(jobs)} jobs of "
+                                 f"one `snakemake {args.only}` run (opt-in target; same policy)"]
+            req = out
+        TABLE.write_text(out.to_csv(sep="\t", index=False, float_format="%.6g", lineterminator="\n"))
         PROFILE.write_text(head + profile_block(req, provenance) + tail)
         print(f"wrote {TABLE.relative_to(ROOT)} and the measured block of {PROFILE.relative_to(ROOT)}")
     return 0

@@ -53,10 +53,14 @@ def test_the_test_config_is_small():
     assert sorted(p.name for p in (TEST_DIR / "raw_data").iterdir() if p.is_dir()) == ["A", "B"]
 
 
+# opt-in targets that the default run must not make (their own tests: tests/test_population_study.py)
+OPT_IN_PREFIXES = ("population_study",)
+
+
 @pytest.mark.slow
 def test_every_rule_ran_and_left_a_benchmark_record(finished_run):
     missing, records = [], {}
-    for rule in sorted(rules_of_workflow()):
+    for rule in sorted(r for r in rules_of_workflow() if not r.startswith(OPT_IN_PREFIXES)):
         files = sorted((finished_run / "logs" / "benchmark").glob(f"{rule}.tsv")) + sorted(
             (finished_run / "logs" / "benchmark" / rule).glob("*.tsv"))
         if not files:
@@ -98,3 +102,10 @@ def test_every_png_of_the_run_has_its_svg(finished_run):
     assert len(pngs) > 40
     missing = [str(p.relative_to(finished_run)) for p in pngs if not p.with_suffix(".svg").is_file()]
     assert not missing, f"PNG figures without an SVG beside them: {missing}"
+
+
+@pytest.mark.slow
+def test_the_default_run_does_not_make_the_opt_in_population_study(finished_run):
+    assert not (finished_run / "results" / "population_study").exists()
+    assert not list((finished_run / "logs" / "benchmark").glob("population_study*"))
+    assert "Population study (opt-in" not in (finished_run / "reports" / "index.html").read_text()

@@ -37,10 +37,23 @@ groups:
   report_animal_traces: per_animal
   stepping_figure: chapter_2_tables
   stepping_state_table: chapter_2_tables
+  # population study (issue 17, opt-in): per synthetic animal the virtual lab -> fits chain, then its chapter-5
+  # activation, then its configuration models; each stage several animals per submission
+  population_study_virtual_lab: population_animal
+  population_study_fit: population_animal
+  population_study_activation: population_activation
+  population_study_models: population_models
 group-components:
   animal_validation: 10
   per_animal: 5
   chapter_2_tables: 8
+  population_animal: 10
+  population_activation: 10
+  population_models: 20
+# the cluster runs the population study at its full size (config population_study.scales.full: N up to 80,
+# 100 replicates); nothing else in the config changes
+config:
+  - "population_study={'scale': 'full'}"
 # BEGIN measured (written by benchmarks/measure_rule_resources.py --write; do not edit by hand)
 # measured 2026-12-18 on vm (2 cores, shared) from the 145 finished jobs of one run
 # of the default config; Snakemake process 191 MiB. Policy: mem_mb = 1.5 x peak RSS (script + child) + 381 MiB,
