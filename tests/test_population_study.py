@@ -241,7 +241,8 @@ def _prepared_study(tmp_path, model):
 
 def test_the_pooled_step_on_prepared_inputs_is_complete_and_byte_identical(tmp_path, model_all):
     S.write_model(model_all, tmp_path / "model.json")
-    ST.pair_classes(model_all, 0.5, 0.05).to_csv(tmp_path / "pairs.tsv", sep="\t", index=False)
+    ST.pair_classes(_model_with({("k1", "k2"): 0.9}), 0.5, 0.05).to_csv(tmp_path / "pairs.tsv", sep="\t",
+                                                                         index=False)
     reps = _prepared_study(tmp_path / "in", model_all)
     outs = []
     for k in (1, 2):
@@ -258,6 +259,9 @@ def test_the_pooled_step_on_prepared_inputs_is_complete_and_byte_identical(tmp_p
     assert "failed validation" in a.set_index(["replicate", "animal"]).loc[(1, "S004"), "reason"]
     det = res["detections"]
     assert set(det["N"]) == {3, 4} and len(det) == 2 * 2 * 45
+    assert set(det["pair_class"]) == {"true", "null"}  # read back as text, not as booleans / missing values
+    pw = res["power"]
+    assert set(pw["quantity"]) == {"detect_pair", "any_false_pair", "all_true_pairs"}
     # the failed animal is not silently dropped: its replicate's N = 4 test ran on three animals
     assert set(det[(det["replicate"] == 1) & (det["N"] == 4)]["n_animals"]) == {3}
     o = res["nrmsd_order"]

@@ -183,7 +183,7 @@ def gather_fits(animals: Sequence[str], params: Mapping[str, str], status: Mappi
         rows.append(dict(animal=a, usable=bool(st.get("valid")) and bool(st.get("fitted")),
                          reason=str(st.get("reason", "")), **{k: float(t.get(k, math.nan)) for k in TABLE_4_1_COLUMNS}))
     df = pd.DataFrame(rows, columns=["animal", "usable", "reason", *TABLE_4_1_COLUMNS])
-    df.to_csv(out_tsv, sep="\t", index=False, float_format="%.17g", lineterminator="\n")
+    df.to_csv(out_tsv, sep="\t", index=False, float_format="%.10g", lineterminator="\n")
     return df
 
 
@@ -269,7 +269,7 @@ def gather_activation(animals: Sequence[str], paradigms: Mapping[str, str], stat
                      tau_it_s=float(d.loc["IT_phys", "tau_s"]), scaling_it=float(d.loc["IT_phys", "scaling"]))
         rows.append(r)
     df = pd.DataFrame(rows, columns=["animal", "ok", "reason", *AD_COLUMNS])
-    df.to_csv(out_tsv, sep="\t", index=False, float_format="%.17g", lineterminator="\n")
+    df.to_csv(out_tsv, sep="\t", index=False, float_format="%.10g", lineterminator="\n")
     return df
 
 
@@ -328,7 +328,7 @@ def summarise(model_json: Path | str, pair_classes_tsv: Path | str, replicates: 
     from insectmodel.population.figures_study import power_figure
 
     model = S.read_model(model_json)
-    classes = pd.read_csv(pair_classes_tsv, sep="\t")
+    classes = read_pair_classes(pair_classes_tsv)
     fitted, nrmsd, animal_rows = {}, [], []
     for r in sorted(replicates):
         rep = replicates[r]
@@ -364,6 +364,12 @@ def summarise(model_json: Path | str, pair_classes_tsv: Path | str, replicates: 
     power_figure(pw, osum, out["figure"], note=protocol_note)
     return {"detections": det, "power": pw, "spread": sp, "nrmsd_order": orders, "order_summary": osum,
             "animals": animals}
+
+
+def read_pair_classes(path: Path | str) -> pd.DataFrame:
+    """model_pairs.tsv with its class column as text (pandas would read "true" as a boolean, "null" as NaN)."""
+    return pd.read_csv(path, sep="\t", dtype={"pair_class": str, "parameter_a": str, "parameter_b": str},
+                       keep_default_na=False, na_values=[""])
 
 
 def protocol_table(protocol: Mapping[str, Any]) -> pd.DataFrame:
