@@ -73,7 +73,5 @@ def report_population_study_inputs(wildcards):
 
 def report_population_study_present(wildcards):
     return [
-        o
-        for o in report_registry.POPULATION_STUDY_OUTPUTS
-        if _population_study_requested() or (RESULTS / o).is_file()
+        o for o in report_registry.POPULATION_STUDY_OUTPUTS if _population_study_requested() or (RESULTS / o).is_file()
     ]
