@@ -5,34 +5,7 @@
 # Spearman detection power per N (nested subsamples: the first N animals), parameter spread, NRMSD order of the
 # four configurations. Not part of the default target. Size: config population_study (scale default | full;
 # profiles/slurm selects full). Per-animal rules are grouped for the cluster in profiles/slurm/config.yaml.
-from insectmodel.population.study_jobs import replicate_seed, study_settings
-from insectmodel.population.synthetic import animal_ids
-
-POP = study_settings(config)
-PSD = RESULTS / "population_study"
-POP_REPLICATES = [str(r) for r in range(int(POP["replicates"]))]
-POP_ANIMALS = animal_ids(POP["n_max"])
-POP_SUMMARY = {
-    k: str(PSD / "summary" / f"{k}.tsv")
-    for k in ("detections", "power", "spread", "nrmsd_order", "order_summary", "animals", "protocol")
-}
-
-
-wildcard_constraints:
-    rep="[0-9]+",
-
-
-def _pop_rep(wc):
-    return PSD / f"rep_{wc.rep}"
-
-
-def _pop_per_animal(pattern):
-    """Input function: `pattern` (with {rep} and {a}) over every synthetic animal of the replicate."""
-    return lambda wc: [str(pattern).format(rep=wc.rep, a=a) for a in POP_ANIMALS]
-
-
-def _pop_all(pattern):
-    return [str(pattern).format(rep=r, a=a) for r in POP_REPLICATES for a in POP_ANIMALS]
+include: "population_study_helpers.smk"
 
 
 rule population_study_model:
@@ -257,7 +230,7 @@ rule population_study_summary:
         replicates=POP_REPLICATES,
         animals=POP_ANIMALS,
         sizes=POP["sizes"],
-        psd=str(PSD),
+        psd=lambda wc, input: str(Path(input.model).parent),
         protocol={k: v for k, v in POP.items()},
     script:
         "../scripts/population_study_summary.py"
