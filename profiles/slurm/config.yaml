@@ -59,7 +59,8 @@ config:
 # of the default config; Snakemake process 191 MiB. Policy: mem_mb = 1.5 x peak RSS (script + child) + 381 MiB,
 # rounded up to 100, >= 500; runtime = 2.0 x longest job + 60 s, in minutes, >= 5.
 # Per-job numbers: profiles/slurm/measured_resources.tsv
-# NOT MEASURED (no finished job in the measured run; default-resources apply): stepping_run_quarter_dt
+# population_study* rules: measured 2026-12-18 on vm from the 126 jobs of one `snakemake population_study` run (opt-in target; same policy)
+# NOT MEASURED (no finished job in the measured run; default-resources apply): population_study, stepping_run_quarter_dt
 set-threads:
   chapter_3_figures: 1
   chapter_4_figures: 1
@@ -72,6 +73,15 @@ set-threads:
   hill_stepping_video: 1
   ideal_fit_animal: 1
   kinetics_animal: 1
+  population_study_activation: 1
+  population_study_draw: 1
+  population_study_fit: 1
+  population_study_gather_activation: 1
+  population_study_gather_fits: 1
+  population_study_model: 1
+  population_study_models: 1
+  population_study_summary: 1
+  population_study_virtual_lab: 1
   population_tables: 1
   recovery_table: 1
   report_animal_page: 1
@@ -106,6 +116,15 @@ set-resources:
   hill_stepping_video: {mem_mb: 1600, runtime: 5}
   ideal_fit_animal: {mem_mb: 700, runtime: 5}
   kinetics_animal: {mem_mb: 600, runtime: 5}
+  population_study_activation: {mem_mb: 1000, runtime: 7}
+  population_study_draw: {mem_mb: 800, runtime: 5}
+  population_study_fit: {mem_mb: 1000, runtime: 5}
+  population_study_gather_activation: {mem_mb: 800, runtime: 5}
+  population_study_gather_fits: {mem_mb: 800, runtime: 5}
+  population_study_model: {mem_mb: 800, runtime: 5}
+  population_study_models: {mem_mb: 900, runtime: 5}
+  population_study_summary: {mem_mb: 800, runtime: 5}
+  population_study_virtual_lab: {mem_mb: 1100, runtime: 5}
   population_tables: {mem_mb: 600, runtime: 5}
   recovery_table: {mem_mb: 600, runtime: 5}
   report_animal_page: {mem_mb: 600, runtime: 5}
