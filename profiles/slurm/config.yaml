@@ -59,7 +59,7 @@ config:
 # of the default config; Snakemake process 191 MiB. Policy: mem_mb = 1.5 x peak RSS (script + child) + 381 MiB,
 # rounded up to 100, >= 500; runtime = 2.0 x longest job + 60 s, in minutes, >= 5.
 # Per-job numbers: profiles/slurm/measured_resources.tsv
-# population_study* rules: measured 2026-12-18 on vm from the 126 jobs of one `snakemake population_study` run (opt-in target; same policy)
+# population_study* rules: measured 2026-12-18 on vm from the 168 jobs of one `snakemake population_study` run (opt-in target; same policy)
 # NOT MEASURED (no finished job in the measured run; default-resources apply): population_study, stepping_run_quarter_dt
 set-threads:
   chapter_3_figures: 1
