@@ -53,10 +53,14 @@ def test_the_test_config_is_small():
     assert sorted(p.name for p in (TEST_DIR / "raw_data").iterdir() if p.is_dir()) == ["A", "B"]
 
 
+# opt-in targets that the default run must not make (their own tests: tests/test_population_study.py)
+OPT_IN_PREFIXES = ("population_study",)
+
+
 @pytest.mark.slow
 def test_every_rule_ran_and_left_a_benchmark_record(finished_run):
     missing, records = [], {}
-    for rule in sorted(rules_of_workflow()):
+    for rule in sorted(r for r in rules_of_workflow() if not r.startswith(OPT_IN_PREFIXES)):
         files = sorted((finished_run / "logs" / "benchmark").glob(f"{rule}.tsv")) + sorted(
             (finished_run / "logs" / "benchmark" / rule).glob("*.tsv"))
         if not files:
@@ -170,3 +174,9 @@ def test_adding_an_animal_reruns_only_its_own_and_the_pooled_jobs(finished_run, 
     pooled = {r for r, a in jobs if not a}
     for rule in ("simulation_population_models", "simulation_summary", "population_tables", "report_index"):
         assert rule in pooled, f"pooled rule {rule} is not re-planned after adding C: {sorted(pooled)}"
+
+@pytest.mark.slow
+def test_the_default_run_does_not_make_the_opt_in_population_study(finished_run):
+    assert not (finished_run / "results" / "population_study").exists()
+    assert not list((finished_run / "logs" / "benchmark").glob("population_study*"))
+    assert "Population study (opt-in" not in (finished_run / "reports" / "index.html").read_text()
