@@ -7,7 +7,7 @@
 
 generator:
   name: insectmodel.virtual_lab
-  version: "1.2.1"
+  version: "1.3.0"
 
 # --- per-animal draws (uniform ranges), seeded per animal ------------------------------
 draws:
@@ -30,10 +30,12 @@ muscle:
   passive_relaxation_time_s: [0.5, 5.0, 50.0]   # QLV branch time constants
   passive_relaxation_weights: [0.5, 0.35, 0.15] # split of (1 - g_inf) over the branches
   ce_damping_mN_s_per_mm: 0.5                    # passive damping of the contractile element
-  # slow relative fluctuation of the passive tension over the long passive trial (sec 3.3.1: "the viscous
-  # force reduction goes on for a very long time ... hard to define a steady force state"); its size is
-  # calibrated against the passive-fit R2 of the four read-outs (thesis 0.94 +- 0.04), see docs/virtual-lab.md
-  passive_fluctuation: {rel_sd: 0.13, correlation_time_s: 30.0}
+  # slow fluctuation of the passive trial's tension (sec 3.3.1: "hard to define a steady force state"):
+  # relative (rel_sd, x the passive tension) and additive (abs_sd_mN: the baseline tension of the preparation),
+  # Ornstein-Uhlenbeck. Generator 1.3 (issue 13): additive 0.12 mN, no relative part (1.2.1: rel_sd 0.13 alone,
+  # calibrated to the passive R2 only, gave 218-fold k1); calibrated against all the thesis's passive numbers at
+  # once (python -m insectmodel.virtual_lab.passive_calibration), see docs/virtual-lab.md
+  passive_fluctuation: {rel_sd: 0.0, abs_sd_mN: 0.12, correlation_time_s: 30.0}
 
 # --- simulated Aurora 300B lever and data acquisition -----------------------------------
 lever:
@@ -48,7 +50,7 @@ lever:
 sensors:
   force_bandwidth_hz: 800.0
   force_noise_mN: 0.05         # white noise rms at the recording sample rate
-  force_drift_mN_per_sqrt_s: 0.025  # passive-fit R2 0.98 +- 0.02 by the read-out procedure (thesis 0.94 +- 0.04); larger drift makes low-force read-outs meaningless
+  force_drift_mN_per_sqrt_s: 0.006  # random walk from the trial's zeroing; 1.2.1's 0.025 (0.16-0.43 mN at the passive read-outs) spread the sub-mN read-outs beyond the printed 0.4-0.85 mN at 1.2 mm (docs/virtual-lab.md)
   force_offset_mN: 0.05        # rms of the residual baseline offset after zeroing, per trial
   force_adc_range_mN: 500.0    # +-range of the 16-bit converter
   length_noise_mm: 3.0e-4
@@ -79,6 +81,7 @@ session:
     pre_s: 2.0
     ramp_speed_mm_s: [0.5, 0.5, 0.5, 0.75]   # to -0.2, -0.1, 0, +0.15 mm
     slack_delay_s: 1.0           # after reaching -0.2 mm
+    slack_reset_s: 4.0           # the slack train removes the slack: PE memory at equilibrium this long after its last pulse (generator 1.3)
     slack_train: {frequency_hz: 100, duration_s: 0.1}
     extra_hold_s: 2.0            # recording continues this long after each read-out time
   physiological: {pre_s: 0.3, post_s: 1.2}

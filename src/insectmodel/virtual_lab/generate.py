@@ -81,6 +81,17 @@ def passive_fluctuation(t: np.ndarray, rel_sd: float, correlation_time_s: float,
     return lfilter([rel_sd * np.sqrt(1.0 - a * a)], [1.0, -a], z)
 
 
+def fluctuating_passive_force(t: np.ndarray, force_mN: np.ndarray, pf: Mapping[str, Any], seed: int) -> np.ndarray:
+    """The passive trial's hook force with the preparation's slow fluctuations (docs/virtual-lab.md): a
+    relative one, ``rel_sd`` (generator <= 1.2.1: 13 %), and an additive one, ``abs_sd_mN`` (generator 1.3:
+    the baseline tension of the preparation), both Ornstein-Uhlenbeck with ``correlation_time_s``, drawn in
+    this order from the seed's preparation stream (an sd of 0 draws nothing)."""
+    rng = np.random.default_rng(preparation_stream(seed))
+    tau = float(pf["correlation_time_s"])
+    f = force_mN * (1.0 + passive_fluctuation(t, float(pf.get("rel_sd", 0.0)), tau, rng))
+    return f + passive_fluctuation(t, float(pf.get("abs_sd_mN", 0.0)), tau, rng)
+
+
 def make_animal(animal_id: str, seed: int, settings: Mapping[str, Any] | None = None,
                 hill: HillParameters | None = None, overrides: Mapping[str, Any] | None = None) -> VirtualAnimal:
     """The virtual animal of ``animal_id``: Hill parameters (Table 4.1 row unless given) + seeded draws."""
@@ -127,8 +138,14 @@ def _servo_on(t_target: np.ndarray, knots, bandwidth: float, t_end: float) -> tu
 
 
 def simulate_passive(plan: TrialPlan, vm: VirtualMuscle, lever: LeverSettings,
-                     engine: str = "compiled") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The long passive-stretch trial on a variable grid; returns (t_out, x_true, F_true) at the sample rate."""
+                     engine: str = "compiled", slack_reset_s: float | None = None
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The long passive-stretch trial on a variable grid; returns (t_out, x_true, F_true) at the sample rate.
+
+    ``slack_reset_s``: the slack-removing stimulation removes the slack (section 3.2.4, Proske and Morgan
+    1999): from ``slack_reset_s`` after its last pulse (when the twitch has relaxed) the passive element has
+    no memory of the preceding shortening - the integration restarts there from the fully relaxed state at
+    the held length (docs/virtual-lab.md).  ``None``: no reset (generator <= 1.2.1)."""
     T = plan.duration_s
     kt = plan.length_knots[0]
     fine = 1.0 / plan.sample_rate_hz / 16.0
@@ -138,12 +155,23 @@ def simulate_passive(plan: TrialPlan, vm: VirtualMuscle, lever: LeverSettings,
     grid = variable_grid(T, wins, fine, 0.04)
     x_cmd, xd_cmd = _servo_on(grid, plan.length_knots, lever.length_servo_hz, T)
     af, as_ = population_activations(grid, plan.pulses, vm.animal.activation)
-    lane = Lane(af, as_, x_cmd, xd_cmd, fatigue=1.0)
-    res = simulate(vm, lever, grid, [lane], resting_state(vm, np.zeros(1)), engine)
+    if slack_reset_s is None or not plan.n_pulses:
+        lane = Lane(af, as_, x_cmd, xd_cmd, fatigue=1.0)
+        force = simulate(vm, lever, grid, [lane], resting_state(vm, np.zeros(1)), engine).force[0]
+    else:
+        t_reset = float(plan.pulses[-1]) + float(slack_reset_s)
+        k = int(np.searchsorted(grid, t_reset))
+        if k >= grid.size or abs(xd_cmd[k]) > 1e-9:
+            raise ValueError(f"passive trial: the slack reset at {t_reset:.2f} s is not inside a length hold")
+        f1 = simulate(vm, lever, grid[:k + 1], [Lane(af[:k + 1], as_[:k + 1], x_cmd[:k + 1], xd_cmd[:k + 1])],
+                      resting_state(vm, np.zeros(1)), engine).force[0]
+        f2 = simulate(vm, lever, grid[k:], [Lane(af[k:], as_[k:], x_cmd[k:], xd_cmd[k:])],
+                      resting_state(vm, x_cmd[k:k + 1]), engine).force[0]
+        force = np.concatenate([f1[:-1], f2])
     n_out = int(round(T * plan.sample_rate_hz)) + 1
     t_out = np.arange(n_out) / plan.sample_rate_hz
     x_out, _ = _servo_on(t_out, plan.length_knots, lever.length_servo_hz, T)
-    f_out = np.interp(t_out, grid, res.force[0])
+    f_out = np.interp(t_out, grid, force)
     return t_out, x_out, f_out
 
 
@@ -260,12 +288,10 @@ def simulate_session(va: VirtualAnimal, seed: int, noise: bool = True, settings:
     sims: dict[str, SimulatedTrial] = {}
     for p in wanted:
         if p.protocol == "passive_stretch":
-            t, x, f = simulate_passive(p, vm, lever, engine)
+            t, x, f = simulate_passive(p, vm, lever, engine, settings["session"]["passive"].get("slack_reset_s"))
             # slow fluctuation of the passive tension (a property of the preparation, so also in the
             # noise-free recording): scatter of the quasi-steady read-outs (docs/virtual-lab.md)
-            pf = settings["muscle"]["passive_fluctuation"]
-            f = f * (1.0 + passive_fluctuation(t, float(pf["rel_sd"]), float(pf["correlation_time_s"]),
-                                               np.random.default_rng(preparation_stream(seed))))
+            f = fluctuating_passive_force(t, f, settings["muscle"]["passive_fluctuation"], seed)
             sims[p.trial_id] = SimulatedTrial(p, t, x, f)
     batch1 = [p for p in plans if p.protocol not in ("passive_stretch", "quick_release")
               and (p in wanted or p in ref)]

@@ -1,7 +1,7 @@
 animal_id: A
 generator:
   name: insectmodel.virtual_lab
-  version: 1.2.1
+  version: 1.3.0
   seed: 101
 input:
   animal_id: A

@@ -1,7 +1,7 @@
 animal_id: G
 generator:
   name: insectmodel.virtual_lab
-  version: 1.2.1
+  version: 1.3.0
   seed: 107
 input:
   animal_id: G
