@@ -21,6 +21,7 @@ include: "workflow/rules/virtual_lab.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/stepping.smk"
 include: "workflow/rules/simulation.smk"
+include: "workflow/rules/printed_numbers.smk"
 include: "workflow/rules/hill_stepping.smk"
 
 

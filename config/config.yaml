@@ -54,6 +54,13 @@ report:
     spearman_chapter_4: {rel: 0.0, abs: 0.0, why: "the set of significant pairs must be equal"}
     table_5_1: {rel: 0.0, abs: 3.0, why: "NRMSD in percentage points; nothing is tuned to the thesis"}
     fig_5_6: {rel: 0.0, abs: 3.0, why: "NRMSD in percentage points; nothing is tuned to the thesis"}
+    # issue 13: numbers printed in the text (bounds set from the wording, before the values were computed)
+    activation_ttests_5_3_2_2: {rel: 1.0, abs: 0.0, why: "p values of 3-pair t-tests: within a factor 2 of the printed bound; muscle names exact"}
+    errors_fig_5_5: {rel: 0.0, abs: 3.0, why: "NRMSD in percentage points, as Table 5.1; muscle name exact"}
+    groups_fig_5_6: {rel: 0.0, abs: 3.0, why: "NRMSD in percentage points, as Fig 5.6"}
+    configuration_improvement: {rel: 0.0, abs: 0.05, why: "'about 40 %' / 'almost 30 %': the rounding of the wording"}
+    deltas_fig_5_10: {rel: 0.0, abs: 1.0, why: "'little less than 10' read as 9 +- 1, 'about 1-2 %' as at most 2 +- 1 (percentage points); condition exact"}
+    power_law_fig_4_7: {rel: 0.0, abs: 0.0, why: "the sign of the exponent must be equal"}
 stepping:
   # Chapter 2 stepping simulations (issue 6). Modelling choices the thesis does not print live in
   # src/insectmodel/data/stepping_model.yaml; `model:` overrides any of its keys.

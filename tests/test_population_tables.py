@@ -140,3 +140,32 @@ def test_chapter_4_ranges_cover_the_registered_quantities_and_resolve_in_the_ref
     m = table_4_1().copy()
     m.loc["H", "k3"] = 40.0
     assert T.chapter_4_ranges(m).set_index("quantity").loc["k3_N_mm2.range.1", "value"] == 40.0
+
+
+def test_fig_3_11_draws_panel_a_and_figures_mark_failed_fits(tmp_path, monkeypatch):
+    """Issue 13: Fig 3.11 panel a from the muscle's own per-level points (not left out); a failed fit is
+    marked in the panel instead of leaving it without a curve."""
+    import math
+
+    import pandas as pd
+    from PIL import Image
+
+    from insectmodel.population import figures as FG
+    p = HillParameters.from_table_4_1("A")
+    pts = points_from_parameters(p)
+    levels = sorted(pts[pts["curve"] == "force_length"]["activation"].dropna().unique())
+    inter = pd.DataFrame([{"quantity": "freq_act", "activation": a, "value": float(p.curves().length.frequency(a)),
+                           "unit": "1/mm"} for a in levels])
+    ok = FG.fig_3_11("A", p.to_dict(), inter, tmp_path / "ok.png", pts)
+    without_a = FG.fig_3_11("A", p.to_dict(), inter, tmp_path / "no_points.png")
+    assert Image.open(ok).size[0] > 3000  # four panels at 300 dpi
+    assert ok.read_bytes() != without_a.read_bytes()  # panel a shows the points and the per-level curves
+    marks = []
+    real = FG._failed
+    monkeypatch.setattr(FG, "_failed", lambda ax, what: (marks.append(what), real(ax, what)))
+    for fig in (FG.fig_3_4, FG.fig_3_9, FG.fig_3_12):
+        fig("A", pts, p.to_dict(), tmp_path / f"{fig.__name__}_ok.png")
+        assert not marks, f"{fig.__name__} marked a failure although every fit exists"
+        fig("A", pts, {k: math.nan for k in p.to_dict()}, tmp_path / f"{fig.__name__}_failed.png")
+        assert marks, f"{fig.__name__} did not mark the failed fit"
+        marks.clear()

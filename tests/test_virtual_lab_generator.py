@@ -129,8 +129,9 @@ def test_passive_fluctuation_has_its_size_and_correlation_time():
     from insectmodel.virtual_lab.generate import passive_fluctuation
 
     pf = SETTINGS["muscle"]["passive_fluctuation"]
-    sd, tau = float(pf["rel_sd"]), float(pf["correlation_time_s"])
-    assert 0.0 < sd <= 0.2
+    # generator 1.3: the additive part (mN) carries the fluctuation, the relative part is off (docs/virtual-lab.md)
+    sd, tau = float(pf["abs_sd_mN"]), float(pf["correlation_time_s"])
+    assert 0.0 < sd <= 0.3 and float(pf["rel_sd"]) == 0.0
     t = np.arange(0.0, 3.0 * tau, 0.5)
     rng = np.random.default_rng(5)
     e = np.array([passive_fluctuation(t, sd, tau, rng) for _ in range(4000)])
@@ -200,3 +201,36 @@ def test_cli_makes_an_animal_from_a_parameter_file(tmp_path):
     # a bad parameter file is an error naming the file, not a traceback
     p.write_text("hill: {k1: 1}\n")
     assert main(["virtual-lab", "--params", str(p), "--seed", "7", "--out", str(out)]) == 1
+
+
+def test_slack_train_removes_the_slack_of_the_passive_element():
+    """Generator 1.3 (issue 13): 40 s after the slack-removing train the read-out at -0.2 mm is the eq 3.1 force
+    (the PE has no memory of the shortening); without the reset the PE is still recovering from the slack."""
+    import dataclasses
+
+    from insectmodel.virtual_lab.generate import simulate_passive
+    from insectmodel.virtual_lab.patterns import all_patterns
+    from insectmodel.virtual_lab.protocols import build_session
+
+    va = make_animal("J", 110, SETTINGS)  # the steepest curve: 1.2.1 read 0.08 x eq 3.1 here
+    vm = VirtualMuscle(va)
+    lever = LeverSettings.from_settings(SETTINGS)
+    p = next(q for q in build_session(SETTINGS, False, all_patterns(SETTINGS["patterns"]))
+             if q.protocol == "passive_stretch")
+    t_read = float(p.pulses[0]) + 40.0  # section 3.2.4: 40 s after the slack-removing stimulation
+    p = dataclasses.replace(p)
+    p.duration_s = t_read + 1.0
+    reset = float(SETTINGS["session"]["passive"]["slack_reset_s"])
+    t, x, f = simulate_passive(p, vm, lever, slack_reset_s=reset)
+    _, _, f0 = simulate_passive(p, vm, lever, slack_reset_s=None)
+    w = (t >= t_read - 1.0) & (t < t_read)
+    L = vm.rest + float(np.mean(x[w]))
+    static = float(vm.passive_static(L - vm.series_extension(np.mean(f[w]))))
+    assert float(np.mean(f[w])) == pytest.approx(static, rel=0.02)
+    assert float(np.mean(f0[w])) < 0.5 * static
+    # before the reset the trace is that of the unreset muscle (the output samples within one grid step, <= 40 ms,
+    # of the reset interpolate across it)
+    before = t < float(p.pulses[-1]) + reset - 0.05
+    np.testing.assert_array_equal(f[before], f0[before])
+    with pytest.raises(ValueError, match="not inside a length hold"):
+        simulate_passive(p, vm, lever, slack_reset_s=float(p.length_knots[0][1]) + 0.2 - float(p.pulses[-1]))

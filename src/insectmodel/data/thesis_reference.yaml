@@ -285,3 +285,50 @@ weak_correlations_4_4_1:
     - {a: B, b: c_neg, r2: 0.75}
     - {a: curv_hyp, b: c_neg, r2: 0.73}
     - {a: A, b: curv_hyp, note: "Fig 4.11a: weak, not significant, wrong direction to keep the force difference"}
+
+# ---- issue 13: numbers printed in the text of chapters 4-5 that no table holds (compared in the report) ----
+activation_ttests_5_3_2_2:
+  source: "section 5.3.2.2 (paired Student's t-tests of the optimised activation-dynamics parameters, isotonic vs isometric, per muscle A-I)"
+  filter:
+    # "A paired Students test resulted in p values between 0.001-0.085 for all muscles except muscle C (0.22), with an overall mean p value of 0.07"
+    p_min: 0.001
+    p_max_others: 0.085
+    p_max: 0.22
+    p_max_muscle: C
+    p_mean: 0.07
+  scaling:
+    # "Statistics result in p values ranging from 0.0005-0.1 (mean 0.036). All muscles except for B and H, had a p value <= 0.005"
+    # (the four statements are not jointly possible for nine muscles: docs/errata.md "Section 5.3.2.2 p values")
+    p_min: 0.0005
+    p_max: 0.1
+    p_mean: 0.036
+    n_p_le_0_005: 7
+    p_above_0_005: "B, H"
+
+errors_fig_5_5:
+  source: "section 5.3.4 (Fig 5.5: muscle H shown because its mean error is about the mean of all muscles; physiological pattern 2: isometric 10.1 %, isotonic 9.6 %, muscle-specific model)"
+  muscle: H
+  IM_phys_pattern_2: 10.1
+  IT_phys_pattern_2: 9.6
+
+groups_fig_5_6:
+  source: "section 5.3.5 (Fig 5.6: F_max-averaged 'NRMS error is in all three groups about 4% higher, than the error of the muscle specific configuration'; F_max-specific and all-averaged: 'in all three groups their error is about 18%')"
+  units: percent
+  fmax_averaged_minus_muscle_specific: {overall: 4, IM: 4, IT: 4}
+  fmax_specific: {IM: 18, IT: 18}
+  all_averaged: {IM: 18, IT: 18}
+
+configuration_improvement:
+  source: "section 5.4.5 ('about 40% improvement can be achieved by using muscle specific parameters instead of averaged ones') and 5.3.5 ('almost 30%' for F_max-averaged, '40%' for the two averaged-Hill configurations); fractions, read as (E_conf - E_ms) / E_conf (docs/errata.md 'The 30 % and 40 % of 5.3.5 / 5.4.5')"
+  averaged_to_specific: 0.40
+  fmax_averaged_to_specific: 0.30
+
+deltas_fig_5_10:
+  source: "section 5.4.4 (Fig 5.10, muscle H: 'the 40 Hz isometric stimulations differ most (by little less than 10% in error). For all other conditions the difference in error is about 1-2%'); percentage points"
+  largest_condition: "IM 40 Hz"
+  delta_40Hz: 9      # 'little less than 10'
+  others_max: 2      # upper end of 'about 1-2%'
+
+power_law_fig_4_7:
+  source: "section 4.3.6.1 and Fig 4.7a ('k1 and k2 are well correlated by a negative power function (equation and R value noted on top)'): the text gives no equation or R, only that the exponent is negative"
+  exponent_sign: -1

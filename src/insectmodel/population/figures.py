@@ -43,6 +43,11 @@ def _save(fig, path) -> Path:
     return save_figure(fig, path, dpi=FIGURE_DPI, bbox_inches="tight", pad_inches=0.04)
 
 
+def _failed(ax, what: str) -> None:
+    """Mark a panel whose model curve is missing because its fit failed (issue 13: marked, not left blank)."""
+    ax.text(0.03, 0.05, f"{what} fit failed: no model curve", transform=ax.transAxes, color="tab:red", fontsize=7)
+
+
 def _partial(p: Mapping[str, float]):
     """Curves that can be built from the finite parameters (None where a fit failed)."""
     g = lambda *ks: all(math.isfinite(p.get(k, math.nan)) for k in ks)  # noqa: E731
@@ -80,6 +85,8 @@ def fig_3_4(animal, pts, p, path):
     if c["passive"]:
         ax.plot(L_PLOT, c["passive"].force(L_PLOT), "-", color="k",
                 label=f"eq 3.1: k1={p['k1']:.3g} uN, k2={p['k2']:.3g}/mm")
+    else:
+        _failed(ax, "eq 3.1")
     ax.set_xlabel("muscle length (mm)")
     ax.set_ylabel("force (mN)")
     ax.set_title(f"Fig 3.4 (muscle {animal}): passive force", fontsize=9)
@@ -107,6 +114,8 @@ def fig_3_6(animal, pts, p, inter, path):
     if k3l is not None and math.isfinite(k3l):
         xx = np.linspace(min(0, np.nanmin(x)), np.nanmax(x), 10)
         ax.plot(xx, math.sqrt(k3l * 1e3) * xx, "k-", label=f"eq 3.9 fit: k3 = {k3l:.3g} N/mm^2")
+    else:
+        _failed(ax, "eq 3.9")
     if math.isfinite(p.get("k3", math.nan)):
         ax.plot([], [], " ", label=f"eq 3.7 mean (model): k3 = {p['k3']:.3g} N/mm^2")
     ax.axhline(0, color="0.7", lw=0.5)
@@ -126,6 +135,8 @@ def fig_3_7(animal, p, path):
         x = np.linspace(0, c["series"].extension(1.1 * p["Fmax"]) if math.isfinite(p.get("Fmax", math.nan))
                         else 0.15, 100)
         ax.plot(x, c["series"].force(x), "k-", label=f"F = k3 L_SE^2, k3 = {p['k3']:.3g} N/mm^2")
+    else:
+        _failed(ax, "series elasticity (eq 3.7)")
     ax.set_xlabel("series-elastic extension L_SE (mm)")
     ax.set_ylabel("force (mN)")
     ax.set_title(f"Fig 3.7 (muscle {animal}): series elastic spring", fontsize=9)
@@ -142,6 +153,8 @@ def fig_3_9(animal, pts, p, path):
         a = np.linspace(0, 1, 200)
         ax.plot(a, c["activation"].force(a), "k-",
                 label=f"eq 3.25: Fmax={p['Fmax']:.3g} mN, A={p['A']:.3g}, B={p['B']:.3g}")
+    else:
+        _failed(ax, "eq 3.25")
     ax.set_xlabel("activation (frequency / 200 Hz)")
     ax.set_ylabel("force (mN)")
     ax.set_title(f"Fig 3.9 (muscle {animal}): force-activation", fontsize=9)
@@ -149,14 +162,37 @@ def fig_3_9(animal, pts, p, path):
     return _save(fig, path)
 
 
-def fig_3_11(animal, p, inter_df, path):
-    """Panels b-d of Fig 3.11 for the example muscle (panel a replots Guschlbauer et al. 2007's data,
-    which are not part of the recordings)."""
-    fig, axes = plt.subplots(1, 3, figsize=(12, 3.6))
+def fig_3_11(animal, p, inter_df, path, pts=None):
+    """Fig 3.11 for the example muscle. Panel a of the thesis replots Guschlbauer et al. (2007)'s data (14
+    points per level), which are not part of the recordings: it is drawn from the example muscle's own
+    force-length points per activation level with eq 3.26 fitted per level (freq_act of the fits stage; the
+    amplitude tied by eq 3.27, as the per-level fits of section 3.3.4 do), and says so."""
+    fig, axes = plt.subplots(1, 4, figsize=(16, 3.6))
     f = inter_df[inter_df["quantity"] == "freq_act"]
     a = np.linspace(0.05, 1, 200)
     cv = p.get("curv_hyp", math.nan)
     ax = axes[0]
+    Fmax = p.get("Fmax", math.nan)
+    q = used(pts, "force_length") if pts is not None else pd.DataFrame()
+    if len(q) and math.isfinite(Fmax):
+        L = np.linspace(0.8, 2.8, 300)
+        for k, lev in enumerate(sorted(q["activation"].dropna().unique())):
+            g = q[np.isclose(q["activation"], lev)]
+            shade = str(0.45 * k)
+            ax.plot(g["length_mm"], g["force_mN"] / Fmax, "s", mfc="none", color=shade, label=f"act {lev:g}")
+            fr = f[np.isclose(f["activation"], lev)]["value"]
+            if len(fr) and math.isfinite(float(fr.iloc[0])):
+                ax.plot(L, ForceLength.shape(L, float(fr.iloc[0])), "-", color=shade)
+            else:
+                ax.text(0.03, 0.9 - 0.1 * k, f"act {lev:g}: per-level fit failed", color="tab:red",
+                        transform=ax.transAxes, fontsize=7)
+        ax.legend(fontsize=7)
+    else:
+        ax.text(0.5, 0.5, "no force-length points or no Fmax", ha="center", transform=ax.transAxes, color="tab:red")
+    ax.set_xlabel("muscle length (mm)")
+    ax.set_ylabel("normalised force")
+    ax.set_title("a) example muscle's points, eq 3.26 per level\n(thesis: Guschlbauer et al. 2007 data)", fontsize=9)
+    ax = axes[1]
     ax.plot(f["activation"], f["value"], "s", color="k", label="freq_act fitted per level (eq 3.29)")
     if math.isfinite(cv):
         ax.plot(a, ForceLength(cv).frequency(a), "k-", label=f"hyperbolic fit eq 3.28, curv_hyp={cv:.3g}")
@@ -168,22 +204,25 @@ def fig_3_11(animal, p, inter_df, path):
     ax.set_title("b) freq_act and A_act vs activation", fontsize=9)
     ax.legend(fontsize=7)
     ff = np.linspace(2.5, 3.9, 50)
-    axes[1].plot(ff, ForceLength.amplitude_of_frequency(ff, clip=False), "k-")
-    axes[1].plot(f["value"], ForceLength.amplitude_of_frequency(f["value"].to_numpy(), clip=False), "s", color="k")
-    axes[1].set_xlabel("freq_act (1/mm)")
-    axes[1].set_ylabel("A_act")
-    axes[1].set_title("c) eq 3.27: A_act = 2.7 - 0.7 freq_act", fontsize=9)
+    axes[2].plot(ff, ForceLength.amplitude_of_frequency(ff, clip=False), "k-")
+    axes[2].plot(f["value"], ForceLength.amplitude_of_frequency(f["value"].to_numpy(), clip=False), "s", color="k")
+    axes[2].set_xlabel("freq_act (1/mm)")
+    axes[2].set_ylabel("A_act")
+    axes[2].set_title("c) eq 3.27: A_act = 2.7 - 0.7 freq_act", fontsize=9)
     if math.isfinite(cv):
         L = np.linspace(0.8, 2.8, 300)
         for act in (0.2, 0.3, 0.4, 0.6, 1.0):
-            axes[2].plot(L, ForceLength(cv).relative(L, act), label=f"act {act:g}")
-    axes[2].set_xlabel("muscle length (mm)")
-    axes[2].set_ylabel("normalised force")
-    axes[2].set_title("d) eq 3.29 at any activation", fontsize=9)
-    axes[2].legend(fontsize=7)
-    fig.suptitle(f"Fig 3.11 b-d (muscle {animal}); panel a (Guschlbauer et al. 2007 data) not reproduced",
-                 fontsize=9)
-    fig.subplots_adjust(wspace=0.45, left=0.06, right=0.97, top=0.85, bottom=0.14)
+            axes[3].plot(L, ForceLength(cv).relative(L, act), label=f"act {act:g}")
+    else:
+        axes[3].text(0.5, 0.5, "force-length fit failed: no curv_hyp", ha="center", transform=axes[3].transAxes,
+                     color="tab:red")
+    axes[3].set_xlabel("muscle length (mm)")
+    axes[3].set_ylabel("normalised force")
+    axes[3].set_title("d) eq 3.29 at any activation", fontsize=9)
+    axes[3].legend(fontsize=7)
+    fig.suptitle(f"Fig 3.11 (muscle {animal}); panel a from this muscle's recordings, not Guschlbauer et al. "
+                 "(2007)'s 14 points per level", fontsize=9)
+    fig.subplots_adjust(wspace=0.45, left=0.05, right=0.98, top=0.82, bottom=0.14)
     return _save(fig, path)
 
 
@@ -198,12 +237,16 @@ def fig_3_12(animal, pts, p, path):
         ax.plot(g["length_mm"], g["force_mN"] / Fmax, "s", mfc="none", color="k")
         if math.isfinite(cv):
             ax.plot(L, ForceLength(cv).relative(L, lev), "k-")
+        else:
+            _failed(ax, "force-length (eq 3.29)")
         ax.set_title(f"activation {lev:g}", fontsize=9)
         ax.set_xlabel("muscle length (mm)")
         ax.set_ylabel("force / Fmax")
     ax = axes[0][-1]
     if math.isfinite(cv) and math.isfinite(Fmax):
         ax.plot(L, Fmax * ForceLength(cv).relative(L, 1.0), "k-")
+    else:
+        _failed(ax, "force-length or force-activation")
     ax.set_ylim(bottom=0)  # the force axis starts at 0 (issue 13: it started at 100 mN)
     ax.set_title("predicted, activation 1 (mN)", fontsize=9)
     ax.set_xlabel("muscle length (mm)")
@@ -320,7 +363,7 @@ def chapter_3_figures(animal, pts, params: Mapping[str, float], inter_df: pd.Dat
             fig_3_6(animal, pts, params, inter, folder / "fig_3_6.png"),
             fig_3_7(animal, params, folder / "fig_3_7.png"),
             fig_3_9(animal, pts, params, folder / "fig_3_9.png"),
-            fig_3_11(animal, params, inter_df, folder / "fig_3_11.png"),
+            fig_3_11(animal, params, inter_df, folder / "fig_3_11.png", pts),
             fig_3_12(animal, pts, params, folder / "fig_3_12.png"),
             fig_3_14(animal, pts, params, inter_df, folder / "fig_3_14.png"),
             fig_3_15(animal, params, inter_df, folder / "fig_3_15.png"),
@@ -477,7 +520,8 @@ def fig_4_7(m, path):
     if len(ok) >= 3:
         a, b, r2 = power_law_fit(ok["k2"], ok["k1"])
         xx = np.linspace(ok["k2"].min(), ok["k2"].max(), 100)
-        axes[0].plot(xx, a * xx**b, "k-", label=f"k1 = {a:.3g} k2^{b:.3g} (R^2 = {r2:.2f})")
+        # the thesis notes "equation and R value" on top (R of the log-log line, negative for a falling power law)
+        axes[0].plot(xx, a * xx**b, "k-", label=f"k1 = {a:.3g} k2^{b:.3g} (R = {math.copysign(math.sqrt(r2), b):.2f})")
         axes[0].legend(fontsize=7)
     axes[0].set_xlabel("k2 (1/mm)")
     axes[0].set_ylabel("k1 (uN)")
@@ -490,7 +534,7 @@ def fig_4_7(m, path):
         hi = PassiveForce(ok["k1"].max(), ok["k2"].max()).force(L)
         lo = PassiveForce(ok["k1"].min(), ok["k2"].min()).force(L)
         axes[1].plot(L, hi, "k--", label="max k1, max k2")
-        axes[1].plot(L, lo, "k:", label="min k1, min k2")
+        axes[1].plot(L, lo, "k--", lw=0.8, label="min k1, min k2")  # both dashed, as in the thesis
         axes[1].fill_between(L, lo, hi, color="0.9")
         axes[1].set_yscale("log")
         axes[1].legend(fontsize=7)

@@ -58,6 +58,8 @@ EVIDENCE_OF: dict[str, str] = {
     "table_4_1": "input-recovery", "chapter_4_ranges": "input-recovery", "spearman_chapter_4": "input-recovery",
     "weak_correlations_4_4_1": "input-recovery",
     "spearman_alpha": "derivation",
+    # issue 13: Fig 4.7's power law is fitted to the recovered Table 4.1 (generated from the printed one)
+    "power_law_fig_4_7": "input-recovery",
 }
 
 CHAPTER_4_RANGE_QUANTITIES = tuple(
@@ -158,8 +160,9 @@ def _prescribed(what: str) -> str:
 
 _LITERATURE = ("a qualitative summary of the literature on sensory influences (section 2.3); no computation "
                "of the pipeline produces it - the controller it motivates is regenerated as Tables 2.4-2.12")
-_GUSCHLBAUER = ("panel a replots Fig. 9a of Guschlbauer et al. (2007), data that are not part of the recordings; "
-                "panels b-d need the stage's force-length derivation")
+_GUSCHLBAUER = ("panel a of the thesis replots Fig. 9a of Guschlbauer et al. (2007), data that are not part of the "
+                "recordings; the figure draws panel a from the example muscle's own per-level force-length points "
+                "(eq 3.26 per level) and needs the stage's force-length derivation for all panels")
 
 REGISTRY: tuple[Item, ...] = (
     # ---------------------------------------------------------------- chapter 2
@@ -224,7 +227,8 @@ REGISTRY: tuple[Item, ...] = (
     _fig(3, 8, "Force-activation measurement procedure", "3.3.3", "virtual_lab"),
     _fig(3, 9, "Force-activation model and data", "3.3.3", "fits"),
     _fig(3, 10, "Force-length measurement procedure", "3.3.4", "virtual_lab"),
-    _fig(3, 11, "Scheme of the force-length model derivation", "3.3.4", "fits", reason=_GUSCHLBAUER),
+    _fig(3, 11, "Scheme of the force-length model derivation (panel a: the example muscle's points, not "
+         "Guschlbauer et al. 2007's)", "3.3.4", "fits", reason=_GUSCHLBAUER),
     _fig(3, 12, "Force-length curves of the example muscle", "3.3.4", "fits"),
     _fig(3, 13, "Time course of a quick release (force-velocity)", "3.3.5", "virtual_lab",
          extra=("figures/fig_3_13_schematic.png",)),
@@ -279,6 +283,39 @@ REGISTRY: tuple[Item, ...] = (
     _fig(5, 8, "Effect of SE compensation on the force-length curve", "5.4.4", "simulation"),
     _fig(5, 9, "Simulation results of the SE-compensated model", "5.4.4", "simulation"),
     _fig(5, 10, "Error of the SE-compensated versus the uncompensated model", "5.4.4", "simulation"),
+    # issue 13: numbers printed in the text (insectmodel.simulation.printed, workflow/rules/printed_numbers.smk)
+    Item("activation_ttests_5_3_2_2", "result", 5, "", "p values of the paired t-tests, isotonic vs isometric "
+         "activation dynamics (ranges and means)", "5.3.2.2", "simulation", ("tables/activation_ttests_5_3_2_2.tsv",),
+         reference="activation_ttests_5_3_2_2", compare="keyed", short_label="t-test p values",
+         keyed=Keyed("quantity", "value", ("quantity",), tuple((q, q) for q in (
+             "filter.p_min", "filter.p_max_others", "filter.p_max", "filter.p_max_muscle", "filter.p_mean",
+             "scaling.p_min", "scaling.p_max", "scaling.p_mean", "scaling.p_above_0_005")))),
+    Item("errors_fig_5_5", "result", 5, "", "Per-trace errors of Fig 5.5 (muscle H, physiological pattern 2) and "
+         "the mean-performance muscle", "5.3.4", "simulation", ("tables/errors_fig_5_5.tsv",),
+         reference="errors_fig_5_5", compare="keyed", short_label="Fig 5.5 errors",
+         keyed=Keyed("quantity", "value", ("quantity",), tuple((q, q) for q in (
+             "muscle", "IM_phys_pattern_2", "IT_phys_pattern_2")))),
+    Item("groups_fig_5_6", "result", 5, "", "Fig 5.6 per group (overall, IM, IT): F_max-averaged excess and the "
+         "averaged-Hill configurations", "5.3.5", "simulation", ("tables/groups_fig_5_6.tsv",),
+         reference="groups_fig_5_6", compare="keyed", short_label="Fig 5.6 groups",
+         keyed=Keyed("quantity", "value", ("quantity",), tuple((q, q) for q in (
+             "fmax_averaged_minus_muscle_specific.overall", "fmax_averaged_minus_muscle_specific.IM",
+             "fmax_averaged_minus_muscle_specific.IT", "fmax_specific.IM", "fmax_specific.IT", "all_averaged.IM",
+             "all_averaged.IT")))),
+    Item("configuration_improvement", "result", 5, "", "Error reduction of the muscle-specific configuration "
+         "(about 40 % / almost 30 %)", "5.3.5, 5.4.5", "simulation", ("tables/configuration_improvement.tsv",),
+         reference="configuration_improvement", compare="keyed", short_label="Improvement 40 %",
+         keyed=Keyed("quantity", "value", ("quantity",), (("averaged_to_specific", "averaged_to_specific"),
+                                                         ("fmax_averaged_to_specific", "fmax_averaged_to_specific")))),
+    Item("deltas_fig_5_10", "result", 5, "", "Fig 5.10: error change by SE compensation per condition (muscle H)",
+         "5.4.4", "simulation", ("tables/deltas_fig_5_10.tsv",), reference="deltas_fig_5_10", compare="keyed",
+         short_label="Fig 5.10 deltas",
+         keyed=Keyed("quantity", "value", ("quantity",), tuple((q, q) for q in (
+             "largest_condition", "delta_40Hz", "others_max")))),
+    Item("power_law_fig_4_7", "result", 4, "", "Fig 4.7a: k1 = a k2^b over the animals (only the sign of b is "
+         "printed)", "4.3.6.1", "fits", ("tables/power_law_fig_4_7.tsv",), reference="power_law_fig_4_7",
+         compare="keyed", short_label="Fig 4.7 power law",
+         keyed=Keyed("quantity", "value", ("quantity",), (("exponent_sign", "exponent_sign"),))),
 )
 
 BY_KEY: dict[str, Item] = {it.key: it for it in REGISTRY}

@@ -24,8 +24,12 @@ def _layout(fig, top=0.9, bottom=0.1, left=0.07, right=0.98, wspace=0.3, hspace=
     fig.subplots_adjust(left=left, right=right, bottom=bottom, top=top, wspace=wspace, hspace=hspace)
 
 
-def _save(fig, path) -> None:
-    save_figure(fig, path, dpi=100)  # PNG + SVG twin
+FIGURE_DPI = 300  # thesis figures at print resolution (issue 13), labels kept inside the canvas
+DIAGNOSTIC_DPI = 100  # the per-animal overview of every trial (no thesis figure)
+
+
+def _save(fig, path, dpi: float = FIGURE_DPI) -> None:
+    save_figure(fig, path, dpi=dpi, bbox_inches="tight", pad_inches=0.04)  # PNG + SVG twin
 
 
 def _ylabel(channel: str) -> str:
@@ -59,7 +63,7 @@ def animal_traces(traces: pd.DataFrame, err: pd.DataFrame, path) -> None:
     axes.flat[0].legend(fontsize=7)
     fig.suptitle(f"Muscle {traces['animal'].iloc[0]}: recordings (gray) vs muscle-specific simulation (black), NRMSD")
     _layout(fig, top=0.92, bottom=0.05, left=0.06, hspace=0.55)
-    _save(fig, path)
+    _save(fig, path, DIAGNOSTIC_DPI)
 
 
 def se_force_length(animal, table: pd.DataFrame, hill, comp_hill, path) -> None:

@@ -1,0 +1,22 @@
+"""Rule chapter_5_printed_numbers: the chapter-5 numbers printed in the text (insectmodel.simulation.printed)."""
+import pandas as pd
+
+from insectmodel import reference
+from insectmodel.logs import script_logging
+from insectmodel.population.tables import write_table
+from insectmodel.simulation import printed as P
+
+with script_logging(snakemake.log[0]) as log:
+    err = pd.concat([pd.read_csv(p, sep="\t") for p in snakemake.input.nrmsd], ignore_index=True)
+    tt = pd.read_csv(snakemake.input.ttests, sep="\t")
+    conf = pd.read_csv(snakemake.input.configurations, sep="\t")
+    t51 = pd.read_csv(snakemake.input.table_5_1, sep="\t")
+    ch5 = reference.item("simulation_chapter_5")
+    ref55 = reference.item("errors_fig_5_5")
+    write_table(P.activation_ttests(tt), snakemake.output.ttests)
+    write_table(P.errors_fig_5_5(err, t51, ref55["muscle"], ch5["mean_performance_pattern"]["value"]),
+                snakemake.output.fig_5_5)
+    write_table(P.groups_fig_5_6(conf), snakemake.output.fig_5_6)
+    write_table(P.configuration_improvement(conf), snakemake.output.improvement)
+    write_table(P.deltas_fig_5_10(err, ch5["reference_muscle"]["value"]), snakemake.output.fig_5_10)
+    log.info("chapter-5 printed numbers from %d error rows", len(err))
