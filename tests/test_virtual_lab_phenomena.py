@@ -57,7 +57,7 @@ def test_sample_rates():
 def test_dynamic_passive_peak_and_slow_relaxation(a):
     """Fig 3.1: on each stretch a transient peak >= 1.5 x the read-out force, and the force still relaxes
     slowly: >= 10 % decline between 2 s and 10 s after the ramp (A-J: 4-35 %). (The force 10 s after the
-    stretch is no longer always above the read-out: the slow passive-tension fluctuation, 13 % sd, moves the
+    stretch is not always above the read-out: the slow passive-tension fluctuation (0.12 mN, generator 1.3) moves the
     read-outs 40-100 s later by as much as the remaining relaxation, section 3.3.1.)"""
     df = measure.passive_dynamics(animal(a))
     assert (df["peak_over_readout"] >= 1.5).all()
@@ -76,7 +76,8 @@ def test_slow_force_rise_and_slow_relaxation(a):
 @pytest.mark.parametrize("a", ["A", pytest.param("G", marks=pytest.mark.xfail(
     strict=True, reason="known regression of virtual lab 1.2.1 (issue 13, eq 3.33 as Hill's continuation): G's "
     "single twitch relaxes slowly (0.85 of its 1.2 mN s area within 100 ms), so at 100 Hz the train is only "
-    "1.50 x and at most 2.31 x the linear superposition; the criterion is kept, not widened"))])
+    "1.50 x and at most 2.31 x the linear superposition (generator 1.3.0: 1.505 x and 2.33 x; the passive "
+    "recalibration does not touch it); the criterion is kept, not widened"))])
 def test_twitches_do_not_sum_linearly(a):
     """Trains produce 2-50 x the force a linear superposition of single twitches predicts, and the
     factor changes with frequency (a linear filter gives 1 at every frequency)."""

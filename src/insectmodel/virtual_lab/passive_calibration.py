@@ -43,6 +43,13 @@ from .protocols import build_session
 from .sensors import SensorSettings, record
 from .settings import load_settings
 
+def _merge(base: Mapping[str, Any], over: Mapping[str, Any]) -> dict:
+    out = copy.deepcopy(dict(base))
+    for k, v in over.items():
+        out[k] = _merge(out.get(k, {}), v) if isinstance(v, Mapping) else v
+    return out
+
+
 # candidate settings: overrides of config/virtual_lab.yaml (session.passive.slack_reset_s, muscle.passive_fluctuation,
 # sensors.force_drift_mN_per_sqrt_s). "1.2.1": the settings before this calibration; the scan of docs/virtual-lab.md.
 _V121 = {"session": {"passive": {"slack_reset_s": None}}, "sensors": {"force_drift_mN_per_sqrt_s": 0.025},
@@ -54,9 +61,16 @@ def _v(reset, drift, rel, abs_, tau=30.0):
             "muscle": {"passive_fluctuation": {"rel_sd": rel, "abs_sd_mN": abs_, "correlation_time_s": tau}}}
 
 
+_QUIET = {"force_noise_mN": 0.0, "force_offset_mN": 0.0, "length_noise_mm": 0.0, "length_drift_mm_per_sqrt_s": 0.0,
+          "length_offset_mm": 0.0}  # with drift 0 and no fluctuation: the noise-free recording of the preparation
+
 VARIANTS: dict[str, dict[str, Any]] = {
     "1.2.1": _V121,
+    "noise_free_no_reset": _merge(_v(None, 0.0, 0.0, 0.0), {"sensors": _QUIET}),
+    "noise_free_reset": _merge(_v(4.0, 0.0, 0.0, 0.0), {"sensors": _QUIET}),
     "no_reset_drift_0.006_abs_0.15": _v(None, 0.006, 0.0, 0.15),
+    "no_reset_drift_0.003_abs_0.18_tau_10": _v(None, 0.003, 0.0, 0.18, 10.0),
+    "no_reset_drift_0.003_abs_0.15_tau_10": _v(None, 0.003, 0.0, 0.15, 10.0),
     "no_reset_drift_0.006_rel_0.13": _v(None, 0.006, 0.13, 0.0),
     "reset_drift_0.006_none": _v(4.0, 0.006, 0.0, 0.0),
     "reset_drift_0.006_rel_0.06": _v(4.0, 0.006, 0.06, 0.0),
@@ -67,13 +81,6 @@ VARIANTS: dict[str, dict[str, Any]] = {
     "reset_drift_0.006_abs_0.25": _v(4.0, 0.006, 0.0, 0.25),
     "reset_drift_0.025_none": _v(4.0, 0.025, 0.0, 0.0),
 }
-
-
-def _merge(base: Mapping[str, Any], over: Mapping[str, Any]) -> dict:
-    out = copy.deepcopy(dict(base))
-    for k, v in over.items():
-        out[k] = _merge(out.get(k, {}), v) if isinstance(v, Mapping) else v
-    return out
 
 
 def true_passive(animal_id: str, seed: int, settings: Mapping[str, Any], slack_reset_s: float | None = None):
@@ -205,7 +212,9 @@ def main(argv=None) -> int:
         med = g.median(numeric_only=True).drop(columns="realisation")
         inside = g.apply(lambda d: pd.Series({
             "k1_fold_within_2x": np.mean((d.k1_fold >= th["k1_fold"] / 2) & (d.k1_fold <= th["k1_fold"] * 2)),
-            "r2_mean_in_0.94+-0.04": np.mean(np.abs(d.r2_mean - th["r2_mean"]) <= th["r2_sd"])}))
+            "r2_mean_in_0.94+-0.04": np.mean(np.abs(d.r2_mean - th["r2_mean"]) <= th["r2_sd"]),
+            "both": np.mean((d.k1_fold >= th["k1_fold"] / 2) & (d.k1_fold <= th["k1_fold"] * 2)
+                            & (np.abs(d.r2_mean - th["r2_mean"]) <= th["r2_sd"]))}))
         print(f"realisations 1..{a.realisations}: median, and fraction meeting the issue's criteria")
         print(pd.concat([med, inside], axis=1).round(3).to_string())
     return 0
