@@ -18,6 +18,8 @@ _AVERAGED = ("fmax_specific", "all_averaged")  # the two configurations with the
 
 
 def _row(quantity: str, value, note: str = "") -> dict:
+    if isinstance(value, float):  # six significant digits, as every other table (the column mixes text and numbers)
+        value = float(f"{value:.6g}")
     return {"quantity": quantity, "value": value, "note": note}
 
 
