@@ -13,6 +13,8 @@ def test_every_schematic_is_drawn_as_a_png(tmp_path):
     for p in paths:
         data = p.read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 15_000, p.name
+        from PIL import Image
+        assert round(Image.open(p).info["dpi"][0]) >= 300, p.name  # print resolution (issue 13)
 
 
 def test_schematic_files_are_byte_identical_on_redraw(tmp_path):

@@ -29,7 +29,7 @@ LIGHT = "0.85"
 
 
 def _save(fig: plt.Figure, path: Path | str) -> Path:
-    return save_figure(fig, path, dpi=110)  # PNG + SVG twin
+    return save_figure(fig, path, dpi=300)  # print resolution (issue 13; was 110 dpi); PNG + SVG twin
 
 
 def _arrow(ax, p0, p1, *, dashed=False, color="k", lw=1.3, style="-|>", rad=0.0):
