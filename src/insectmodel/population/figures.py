@@ -276,6 +276,8 @@ def fig_3_14(animal, pts, p, inter_df, path):
         if lev in vm.index:
             vv = np.linspace(0, vm[lev], 50)
             ax.plot(vv, s[lev] * ForceVelocity.shortening(vv, vm[lev]), "--", color=line.get_color())
+        else:
+            _failed(ax, f"{lev * FULL_ACTIVATION_FREQUENCY_HZ:g} Hz eq 3.34")
     ax.set_xlabel("shortening velocity (mm/s)")
     ax.set_ylabel("force / Fmax")
     ax.set_title(f"Fig 3.14 (muscle {animal}): eq 3.34 per activation (c_pos = 0.5)", fontsize=9)
@@ -291,6 +293,8 @@ def fig_3_15(animal, p, inter_df, path):
     if c["velocity"]:
         a = np.linspace(0, 1.2, 200)
         ax.plot(a, c["velocity"].vmax(a), "k-", label=f"eq 3.35: vmax_inf = {p['vmax_inf']:.3g} mm/s")
+    else:
+        _failed(ax, "eq 3.35")
     ax.set_xlabel("activation")
     ax.set_ylabel("vmax (mm/s)")
     ax.set_title(f"Fig 3.15 (muscle {animal}): vmax vs activation", fontsize=9)
