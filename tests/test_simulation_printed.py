@@ -67,8 +67,10 @@ def test_power_law_sign_on_the_printed_table_4_1_is_negative():
     t = reference.table_4_1()
     d = P.k1_k2_power_law(t).set_index("quantity")["value"]
     assert d["exponent_sign"] == -1 and d["R"] < -0.9
-    with pytest.raises(ValueError, match=">= 3 animals"):
-        P.k1_k2_power_law(t.iloc[:2])
+    few = P.k1_k2_power_law(t.iloc[:2])  # two animals: no line, said so (the .test workflow has two)
+    assert few["value"].isna().all() and few["note"].str.contains(">= 3 animals").all()
+    tt = pd.DataFrame({"animal": ["A"], "quantity": ["filter"], "n_pairs": [1], "t": [np.nan], "p": [np.nan]})
+    assert P.activation_ttests(tt).set_index("quantity").loc["filter.p_min", "note"].startswith("no finite p")
 
 
 def test_every_printed_item_is_registered_and_compares_against_its_reference():

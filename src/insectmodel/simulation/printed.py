@@ -29,8 +29,11 @@ def activation_ttests(tt: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for q in ("filter", "scaling"):
         d = tt[(tt["quantity"] == q) & tt["p"].notna()].sort_values("p")
-        if d.empty:
-            raise ValueError(f"activation t-tests: no finite p value for {q!r}")
+        if d.empty:  # e.g. fewer than two patterns per paradigm: nothing to summarise, said so
+            rows += [_row(f"{q}.{k}", math.nan, "no finite p value (fewer than two pattern pairs)")
+                     for k in ("p_min", "p_max", "p_max_muscle", "p_max_others", "p_mean", "n_p_le_0_005",
+                               "p_above_0_005")]
+            continue
         p = d["p"].to_numpy(float)
         top = d.iloc[-1]
         rows += [_row(f"{q}.p_min", float(p.min()), f"muscle {d.iloc[0]['animal']}"),
@@ -122,8 +125,9 @@ def k1_k2_power_law(params: pd.DataFrame) -> pd.DataFrame:
     'a negative power function', so only the sign of b is compared); R of the log-log line beside it."""
     d = params[["k1", "k2"]].apply(pd.to_numeric, errors="coerce").dropna()
     d = d[(d["k1"] > 0) & (d["k2"] > 0)]
-    if len(d) < 3:
-        raise ValueError(f"Fig 4.7 power law: needs >= 3 animals with positive k1 and k2, got {len(d)}")
+    if len(d) < 3:  # a line through fewer points says nothing; written as missing, with the reason
+        why = f"needs >= 3 animals with positive k1 and k2, got {len(d)}"
+        return pd.DataFrame([_row(q, math.nan, why) for q in ("exponent_sign", "exponent", "prefactor_uN", "R")])
     x, y = np.log(d["k2"].to_numpy(float)), np.log(d["k1"].to_numpy(float))
     b, ln_a = np.polyfit(x, y, 1)
     r = float(np.corrcoef(x, y)[0, 1])
