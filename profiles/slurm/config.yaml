@@ -56,15 +56,15 @@ group-components:
 config:
   - "population_study={'scale': 'full'}"
 # BEGIN measured (written by benchmarks/measure_rule_resources.py --write; do not edit by hand)
-# measured 2026-12-18 on vm (2 cores, shared) from the 145 finished jobs of one run
-# of the default config; Snakemake process 191 MiB. Policy: mem_mb = 1.5 x peak RSS (script + child) + 381 MiB,
+# measured 2026-12-18 on vm (2 cores, shared) from the 360 finished jobs of one run
+# of the default config; Snakemake process 249 MiB. Policy: mem_mb = 1.5 x peak RSS (script + child) + 499 MiB,
 # rounded up to 100, >= 500; runtime = 2.0 x longest job + 60 s, in minutes, >= 5.
 # Per-job numbers: profiles/slurm/measured_resources.tsv
-# population_study* rules: measured 2026-12-18 on vm from the 168 jobs of one `snakemake population_study` run (opt-in target; same policy)
 # NOT MEASURED (no finished job in the measured run; default-resources apply): population_study, stepping_run_quarter_dt
 set-threads:
   chapter_3_figures: 1
   chapter_4_figures: 1
+  chapter_5_printed_numbers: 1
   extract_animal: 1
   fit_animal: 1
   fit_animal_corrected: 1
@@ -85,6 +85,7 @@ set-threads:
   population_study_summary: 1
   population_study_virtual_lab: 1
   population_tables: 1
+  power_law_fig_4_7: 1
   recovery_table: 1
   report_animal_page: 1
   report_animal_traces: 1
@@ -109,19 +110,20 @@ set-threads:
   virtual_lab_ideal_animal: 1
   virtual_lab_review: 1
 set-resources:
-  chapter_3_figures: {mem_mb: 600, runtime: 5}
-  chapter_4_figures: {mem_mb: 700, runtime: 5}
-  extract_animal: {mem_mb: 600, runtime: 5}
-  fit_animal: {mem_mb: 600, runtime: 5}
-  fit_animal_corrected: {mem_mb: 600, runtime: 9}
-  hill_stepping_animal: {mem_mb: 900, runtime: 5}
-  hill_stepping_linear: {mem_mb: 700, runtime: 5}
-  hill_stepping_population: {mem_mb: 900, runtime: 5}
-  hill_stepping_summary: {mem_mb: 700, runtime: 5}
-  hill_stepping_video: {mem_mb: 1600, runtime: 5}
-  ideal_fit_animal: {mem_mb: 700, runtime: 5}
-  kinetics_animal: {mem_mb: 600, runtime: 5}
-  population_study_activation: {mem_mb: 1000, runtime: 7}
+  chapter_3_figures: {mem_mb: 900, runtime: 5}
+  chapter_4_figures: {mem_mb: 1000, runtime: 5}
+  chapter_5_printed_numbers: {mem_mb: 800, runtime: 5}
+  extract_animal: {mem_mb: 800, runtime: 5}
+  fit_animal: {mem_mb: 800, runtime: 5}
+  fit_animal_corrected: {mem_mb: 800, runtime: 5}
+  hill_stepping_animal: {mem_mb: 1000, runtime: 5}
+  hill_stepping_linear: {mem_mb: 800, runtime: 5}
+  hill_stepping_population: {mem_mb: 1000, runtime: 5}
+  hill_stepping_summary: {mem_mb: 800, runtime: 5}
+  hill_stepping_video: {mem_mb: 1700, runtime: 5}
+  ideal_fit_animal: {mem_mb: 800, runtime: 5}
+  kinetics_animal: {mem_mb: 700, runtime: 5}
+  population_study_activation: {mem_mb: 1000, runtime: 5}
   population_study_draw: {mem_mb: 800, runtime: 5}
   population_study_fit: {mem_mb: 1000, runtime: 5}
   population_study_gather_activation: {mem_mb: 800, runtime: 5}
@@ -130,29 +132,29 @@ set-resources:
   population_study_models: {mem_mb: 900, runtime: 5}
   population_study_summary: {mem_mb: 800, runtime: 5}
   population_study_virtual_lab: {mem_mb: 1100, runtime: 5}
-  population_tables: {mem_mb: 600, runtime: 5}
-  recovery_table: {mem_mb: 600, runtime: 5}
-  report_animal_page: {mem_mb: 600, runtime: 5}
-  report_animal_traces: {mem_mb: 700, runtime: 5}
-  report_index: {mem_mb: 600, runtime: 5}
-  report_schematics: {mem_mb: 600, runtime: 5}
+  population_tables: {mem_mb: 800, runtime: 5}
+  power_law_fig_4_7: {mem_mb: 800, runtime: 5}
+  recovery_table: {mem_mb: 800, runtime: 5}
+  report_animal_page: {mem_mb: 700, runtime: 5}
+  report_animal_traces: {mem_mb: 800, runtime: 5}
+  report_index: {mem_mb: 700, runtime: 5}
+  report_schematics: {mem_mb: 800, runtime: 5}
   simulation_activation: {mem_mb: 1000, runtime: 5}
-  simulation_models: {mem_mb: 800, runtime: 5}
-  # perf (issue 16): the two new chapter-5 rules, from a chapter-5-only run (9 animals, load ~22), by hand
-  simulation_own_models: {mem_mb: 800, runtime: 5}
-  simulation_population_models: {mem_mb: 600, runtime: 5}
-  simulation_summary: {mem_mb: 700, runtime: 5}
-  stepping_figure: {mem_mb: 700, runtime: 5}
-  stepping_robustness: {mem_mb: 700, runtime: 7}
-  stepping_run: {mem_mb: 700, runtime: 5}
-  stepping_run_half_dt: {mem_mb: 600, runtime: 5}
-  stepping_state_table: {mem_mb: 600, runtime: 5}
-  stepping_summary: {mem_mb: 600, runtime: 5}
-  stepping_table_2_1: {mem_mb: 600, runtime: 5}
-  stepping_video: {mem_mb: 1200, runtime: 5}
-  stepping_working_point: {mem_mb: 700, runtime: 10}
-  validate_animal: {mem_mb: 700, runtime: 5}
-  validation_summary: {mem_mb: 500, runtime: 5}
-  virtual_lab_ideal_animal: {mem_mb: 1000, runtime: 5}
-  virtual_lab_review: {mem_mb: 700, runtime: 5}
+  simulation_models: {mem_mb: 900, runtime: 5}
+  simulation_own_models: {mem_mb: 1000, runtime: 5}
+  simulation_population_models: {mem_mb: 700, runtime: 5}
+  simulation_summary: {mem_mb: 1000, runtime: 5}
+  stepping_figure: {mem_mb: 800, runtime: 5}
+  stepping_robustness: {mem_mb: 800, runtime: 5}
+  stepping_run: {mem_mb: 800, runtime: 5}
+  stepping_run_half_dt: {mem_mb: 800, runtime: 5}
+  stepping_state_table: {mem_mb: 800, runtime: 5}
+  stepping_summary: {mem_mb: 800, runtime: 5}
+  stepping_table_2_1: {mem_mb: 800, runtime: 5}
+  stepping_video: {mem_mb: 1300, runtime: 5}
+  stepping_working_point: {mem_mb: 800, runtime: 7}
+  validate_animal: {mem_mb: 800, runtime: 5}
+  validation_summary: {mem_mb: 700, runtime: 5}
+  virtual_lab_ideal_animal: {mem_mb: 1100, runtime: 5}
+  virtual_lab_review: {mem_mb: 800, runtime: 5}
 # END measured
