@@ -54,6 +54,17 @@ def _build(tag):
         F[3, 0, 0] = P[P_CPOS] * (1.0 + P[P_CPOS]) * vm
 
     @njit(cache=True, error_model="numpy")
+    def solve_stage_(base, hg, Y, F, P, rest, lo, hi, mn, ba, tol):
+        """One implicit SDIRK stage of the chapter-5 stage solver for the single element whose
+        parameters are the P vector (one-element views of P, as kernels.solve_stage takes them)."""
+        tag  # noqa: B018
+        return _k.solve_stage(base, hg, Y, F, 0, P[P_FMAX:P_FMAX + 1], P[P_K1:P_K1 + 1], P[P_K2:P_K2 + 1],
+                              P[P_KS:P_KS + 1], P[P_CPOS:P_CPOS + 1], P[P_CL:P_CL + 1], P[P_CWL:P_CWL + 1],
+                              P[P_C1WL:P_C1WL + 1], P[P_VJ:P_VJ + 1], P[P_FJ:P_FJ + 1], P[P_WJ:P_WJ + 1],
+                              P[P_FLMAX], rest, P[P_LSEC:P_LSEC + 1], P[P_DS], P[P_DL], P[P_L0],
+                              lo, hi, mn, ba, tol)
+
+    @njit(cache=True, error_model="numpy")
     def sdirk_step_(ws, F, P, h, act_stage, act_end, rest_stage, rest_end):
         """One SDIRK2 step of the CE length (the loop body of kernels.integrate for one element) with
         the total (muscle-tendon) length ``rest_stage`` / ``rest_end`` at the two stage times.
@@ -75,11 +86,7 @@ def _build(tag):
         Y[0] = L - hg * v
         set_factors(F, P, act_stage)
         rest[0] = rest_stage
-        s = _k.solve_stage(base, hg, Y, F, 0, P[P_FMAX:P_FMAX + 1], P[P_K1:P_K1 + 1], P[P_K2:P_K2 + 1],
-                           P[P_KS:P_KS + 1], P[P_CPOS:P_CPOS + 1], P[P_CL:P_CL + 1], P[P_CWL:P_CWL + 1],
-                           P[P_C1WL:P_C1WL + 1], P[P_VJ:P_VJ + 1], P[P_FJ:P_FJ + 1], P[P_WJ:P_WJ + 1],
-                           P[P_FLMAX], rest, P[P_LSEC:P_LSEC + 1], P[P_DS], P[P_DL], P[P_L0],
-                           lo, hi, mn, ba, tol)
+        s = solve_stage_(base, hg, Y, F, P, rest, lo, hi, mn, ba, tol)
         if not s < tol:
             return 1
         v1 = (base[0] - Y[0]) / hg
@@ -87,11 +94,7 @@ def _build(tag):
         Y[0] = Y[0] - (1.0 - g) * h * v1
         set_factors(F, P, act_end)
         rest[0] = rest_end
-        s = _k.solve_stage(base, hg, Y, F, 0, P[P_FMAX:P_FMAX + 1], P[P_K1:P_K1 + 1], P[P_K2:P_K2 + 1],
-                           P[P_KS:P_KS + 1], P[P_CPOS:P_CPOS + 1], P[P_CL:P_CL + 1], P[P_CWL:P_CWL + 1],
-                           P[P_C1WL:P_C1WL + 1], P[P_VJ:P_VJ + 1], P[P_FJ:P_FJ + 1], P[P_WJ:P_WJ + 1],
-                           P[P_FLMAX], rest, P[P_LSEC:P_LSEC + 1], P[P_DS], P[P_DL], P[P_L0],
-                           lo, hi, mn, ba, tol)
+        s = solve_stage_(base, hg, Y, F, P, rest, lo, hi, mn, ba, tol)
         if not s < tol:
             return 1
         ws[WS_LCE] = Y[0]
