@@ -48,6 +48,14 @@ def _failed(ax, what: str) -> None:
     ax.text(0.03, 0.05, f"{what} fit failed: no model curve", transform=ax.transAxes, color="tab:red", fontsize=7)
 
 
+def _corner(ax, text, loc: str = "upper right") -> None:
+    """The thesis's in-panel note (activation level, fixed parameter) in one corner of the panel."""
+    x, ha = (0.97, "right") if loc.endswith("right") else (0.03, "left")
+    y, va = (0.95, "top") if loc.startswith("upper") else (0.05, "bottom")
+    ax.text(x, y, text, transform=ax.transAxes, ha=ha, va=va, fontsize=8,
+            bbox=dict(boxstyle="square,pad=0.2", fc="white", ec="0.5", lw=0.5))
+
+
 def _partial(p: Mapping[str, float]):
     """Curves that can be built from the finite parameters (None where a fit failed)."""
     g = lambda *ks: all(math.isfinite(p.get(k, math.nan)) for k in ks)  # noqa: E731
@@ -96,35 +104,37 @@ def fig_3_4(animal, pts, p, path):
 
 def fig_3_6(animal, pts, p, inter, path):
     q = used(pts, "quick_release")
-    x = q["se_step_mm"].to_numpy(float)
-    y = np.sqrt(q["f1_mN"].to_numpy(float)) - np.sqrt(q["f2_mN"].to_numpy(float))
+    # the thesis's axes (caption of Fig 3.6): L2 - L1 against sqrt(F2) - sqrt(F1); se_step_mm is L1 - L2
+    x = -q["se_step_mm"].to_numpy(float)
+    y = np.sqrt(q["f2_mN"].to_numpy(float)) - np.sqrt(q["f1_mN"].to_numpy(float))
     fig, ax = plt.subplots(figsize=(5, 3.6))
     # eqs 3.7/3.9 use the shortening releases only (docs/errata.md "Section 3.3.2"); the lengthening ones
     # are drawn apart, not on the fit
     short = q["f2_mN"] < q["f1_mN"]
     for (lev, g), mk in zip(q[short].groupby("activation"), "sDo^v"):
-        ax.plot(g["se_step_mm"], np.sqrt(g["f1_mN"]) - np.sqrt(g["f2_mN"]), mk, mfc="none",
+        ax.plot(-g["se_step_mm"], np.sqrt(g["f2_mN"]) - np.sqrt(g["f1_mN"]), mk, mfc="none",
                 label=f"{lev * FULL_ACTIVATION_FREQUENCY_HZ:g} Hz")
     g = q[~short]
     if len(g):
-        ax.plot(g["se_step_mm"], np.sqrt(g["f1_mN"]) - np.sqrt(g["f2_mN"]), "x", color="0.6",
+        ax.plot(-g["se_step_mm"], np.sqrt(g["f2_mN"]) - np.sqrt(g["f1_mN"]), "x", color="0.6",
                 label="lengthening releases (not in eqs 3.7/3.9)")
-    x = x[short.to_numpy()]
+    x, y = x[short.to_numpy()], y[short.to_numpy()]
     k3l = inter.get("k3_linear")
     if k3l is not None and math.isfinite(k3l):
-        xx = np.linspace(min(0, np.nanmin(x)), np.nanmax(x), 10)
-        ax.plot(xx, math.sqrt(k3l * 1e3) * xx, "k-", label=f"eq 3.9 fit: k3 = {k3l:.3g} N/mm^2")
+        xx = np.linspace(np.nanmin(x), max(0, np.nanmax(x)), 10)
+        slope = math.sqrt(k3l * 1e3)  # eq 3.9: sqrt(F2) - sqrt(F1) = sqrt(k3) (L2 - L1), F in mN, k3 in N/mm^2
+        r2 = 1 - np.nansum((y - slope * x) ** 2) / np.nansum((y - np.nanmean(y)) ** 2)  # R^2 of the drawn line
+        ax.plot(xx, slope * xx, "k-", label=f"eq 3.9 fit: k3 = {k3l:.3g} N/mm^2, R^2 = {r2:.2f}")
     else:
         _failed(ax, "eq 3.9")
     if math.isfinite(p.get("k3", math.nan)):
         ax.plot([], [], " ", label=f"eq 3.7 mean (model): k3 = {p['k3']:.3g} N/mm^2")
     ax.axhline(0, color="0.7", lw=0.5)
     ax.axvline(0, color="0.7", lw=0.5)
-    ax.set_xlabel("L1 - L2 (mm)")
-    ax.set_ylabel("sqrt(F1) - sqrt(F2) (sqrt mN)")
+    ax.set_xlabel("L2 - L1 (mm)")
+    ax.set_ylabel("sqrt(F2) - sqrt(F1) (sqrt(mN))")
     ax.set_title(f"Fig 3.6 (muscle {animal}): k3 from the linear fit", fontsize=9)
     ax.legend(fontsize=7)
-    del y
     return _save(fig, path)
 
 
@@ -199,10 +209,12 @@ def fig_3_11(animal, p, inter_df, path, pts=None):
         ax2 = ax.twinx()
         ax2.plot(a, ForceLength(cv).amplitude(a), "--", color="tab:blue")
         ax2.set_ylabel("A_act (eq 3.27)", color="tab:blue")
+        ax.plot([], [], "--", color="tab:blue", label="A_act of eq 3.27 (right axis)")
     ax.set_xlabel("activation")
     ax.set_ylabel("freq_act (1/mm)")
     ax.set_title("b) freq_act and A_act vs activation", fontsize=9)
-    ax.legend(fontsize=7)
+    # below the rising A_act curve, above the flat end of the freq_act hyperbola
+    ax.legend(fontsize=6, loc="lower right", bbox_to_anchor=(1.0, 0.1))
     ff = np.linspace(2.5, 3.9, 50)
     axes[2].plot(ff, ForceLength.amplitude_of_frequency(ff, clip=False), "k-")
     axes[2].plot(f["value"], ForceLength.amplitude_of_frequency(f["value"].to_numpy(), clip=False), "s", color="k")
@@ -232,14 +244,18 @@ def fig_3_12(animal, pts, p, path):
     Fmax, cv = p.get("Fmax", math.nan), p.get("curv_hyp", math.nan)
     fig, axes = plt.subplots(1, len(levels) + 1, figsize=(4 * (len(levels) + 1), 3.4), squeeze=False)
     L = np.linspace(1.0, 2.0, 200)
-    for ax, lev in zip(axes[0], levels):
+    # panel letters as the thesis's caption and text give them: a and b the measured levels (R^2 quoted for
+    # 3.12a and 3.12b), d the prediction at activation 1; no panel c is described
+    letters = [chr(ord("a") + i) for i in range(len(levels))] + ["d" if len(levels) == 2 else chr(ord("a") + len(levels))]
+    for ax, lev, letter in zip(axes[0], levels, letters):
         g = q[np.isclose(q["activation"], lev)]
         ax.plot(g["length_mm"], g["force_mN"] / Fmax, "s", mfc="none", color="k")
         if math.isfinite(cv):
             ax.plot(L, ForceLength(cv).relative(L, lev), "k-")
         else:
             _failed(ax, "force-length (eq 3.29)")
-        ax.set_title(f"activation {lev:g}", fontsize=9)
+        ax.set_title(f"{letter}) {lev * FULL_ACTIVATION_FREQUENCY_HZ:g} Hz", fontsize=9, loc="left")
+        _corner(ax, f"{lev:g}")  # the activation level in the upper right corner, as in the thesis
         ax.set_xlabel("muscle length (mm)")
         ax.set_ylabel("force / Fmax")
     ax = axes[0][-1]
@@ -248,7 +264,9 @@ def fig_3_12(animal, pts, p, path):
     else:
         _failed(ax, "force-length or force-activation")
     ax.set_ylim(bottom=0)  # the force axis starts at 0 (issue 13: it started at 100 mN)
-    ax.set_title("predicted, activation 1 (mN)", fontsize=9)
+    ax.set_title(f"{letters[-1]}) predicted, {FULL_ACTIVATION_FREQUENCY_HZ:g} Hz (not normalised)", fontsize=9,
+                 loc="left")
+    _corner(ax, "1")
     ax.set_xlabel("muscle length (mm)")
     ax.set_ylabel("force (mN)")
     fig.suptitle(f"Fig 3.12 (muscle {animal}): force-length, curv_hyp = {cv:.3g}", fontsize=9)
@@ -340,6 +358,18 @@ def fig_3_16(animal, pts, p, path):
                 inside = vl >= d_lo
                 ax.plot(vl[inside], yl[inside], "k-", lw=1)
                 ax.plot(vl[~inside], yl[~inside], "k--", lw=1)
+                if levels.index(lev) == 2 and lev in data:
+                    # the thesis's inset in panel c: the transition from lengthening to shortening
+                    w = 0.25 * max(abs(d_lo), d_hi, 0.2)
+                    ins = ax.inset_axes([0.45, 0.3, 0.5, 0.4])
+                    vi = np.linspace(-w, w, 200)
+                    ins.plot(vi, g * fv.relative(vi, lev), "k-", lw=0.8)
+                    near = np.abs(data[lev][0]) <= w
+                    ins.plot(data[lev][0][near], data[lev][1][near], "s", mfc="none", color="k", ms=3)
+                    ins.axvline(0, color="0.7", lw=0.5)
+                    ins.set_xlim(-w, w)
+                    ins.tick_params(labelsize=5)
+                    ins.set_title("inset: around v = 0", fontsize=5)
             else:
                 notes.append("lengthening fit failed")
         else:
@@ -377,26 +407,35 @@ def chapter_3_figures(animal, pts, params: Mapping[str, float], inter_df: pd.Dat
 # ============================================================================ chapter 4 (all muscles)
 
 
-def _legend(fig, colors):
-    handles = [plt.Line2D([], [], color=c, label=a) for a, c in colors.items()]
-    fig.legend(handles=handles, loc="center right", fontsize=7, title="muscle")
+def _legend(fig, colors, failed=()):
+    """The key of all chapter-4 figures (Fig 4.1: 'used in all following figures'); a muscle whose fit failed
+    keeps its entry, marked, so that a missing curve is not mistaken for a muscle left out."""
+    handles = [plt.Line2D([], [], color=c, label=a if a not in failed else f"{a}: fit failed, no curve",
+                          ls="-" if a not in failed else ":") for a, c in colors.items()]
+    leg = fig.legend(handles=handles, loc="center right", fontsize=7, title="muscle")
+    for text, a in zip(leg.get_texts(), colors):
+        if a in failed:
+            text.set_color("tab:red")
 
 
 def fig_4_1(m: pd.DataFrame, points, path):
     col = _colors(m.index)
     fig, ax = plt.subplots(figsize=(6, 4))
     L = np.linspace(*WORKING_RANGE_MM, 100)
+    failed = []
     for a, p in m.iterrows():
         c = _partial(p)
         if c["passive"]:
             ax.plot(L, c["passive"].force(L), color=col[a])
+        else:
+            failed.append(a)
         if a in points:
             q = used(points[a], "passive")
             ax.plot(q["length_mm"], q["force_mN"], "s", mfc="none", color=col[a], ms=4)
     ax.set_xlabel("fibre length (mm)")
     ax.set_ylabel("passive force (mN)")
     ax.set_title("Fig 4.1: passive force curves", fontsize=9)
-    _legend(fig, col)
+    _legend(fig, col, failed)
     fig.subplots_adjust(right=0.85)
     return _save(fig, path)
 
@@ -404,15 +443,18 @@ def fig_4_1(m: pd.DataFrame, points, path):
 def fig_4_2(m, path):
     col = _colors(m.index)
     fig, ax = plt.subplots(figsize=(6, 4))
+    failed = []
     for a, p in m.iterrows():
         c = _partial(p)
         if c["series"] and math.isfinite(p["Fmax"]):
             x = np.linspace(0, c["series"].extension(p["Fmax"]), 100)
             ax.plot(x, c["series"].force(x), color=col[a])
+        else:
+            failed.append(a)
     ax.set_xlabel("series-elastic extension (mm)")
     ax.set_ylabel("force (mN)")
     ax.set_title("Fig 4.2: series elasticity (up to each muscle's Fmax)", fontsize=9)
-    _legend(fig, col)
+    _legend(fig, col, failed)
     fig.subplots_adjust(right=0.85)
     return _save(fig, path)
 
@@ -421,11 +463,23 @@ def fig_4_3(m, path):
     col = _colors(m.index)
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     a = np.linspace(0, 1, 200)
+    half, fmax = {}, {}
     for an, p in m.iterrows():
         c = _partial(p)
         if c["activation"]:
             axes[0].plot(a, c["activation"].relative(a), color=col[an])
             axes[1].plot(a, c["activation"].force(a), color=col[an])
+            half[an], fmax[an] = c["activation"].half_max_activation(), float(c["activation"].force(0.9))
+    failed = [an for an in m.index if an not in half]
+    # the thesis names the two extreme curves in a ('G' and 'B': earliest and latest half-maximal force) and
+    # marks the outlying bottom curve in b with an asterisk (muscle J); here the same roles, computed
+    for an in {min(half, key=half.get), max(half, key=half.get)} if half else ():
+        axes[0].annotate(an, (half[an], 0.5), xytext=(-10 if half[an] == min(half.values()) else 6, 4),
+                         textcoords="offset points", fontsize=8, color=col[an], fontweight="bold")
+    if fmax:
+        low = min(fmax, key=fmax.get)
+        axes[1].annotate(f"* ({low})", (0.9, fmax[low]), xytext=(0, 5), textcoords="offset points", fontsize=9,
+                         color=col[low], ha="center", va="bottom")
     axes[0].axhline(0.5, color="0.7", lw=0.5)
     axes[0].set_ylabel("force / Fmax")
     axes[1].set_ylabel("force (mN)")
@@ -433,7 +487,7 @@ def fig_4_3(m, path):
         ax.set_xlabel("activation")
         ax.set_title(t, fontsize=9)
     fig.suptitle("Fig 4.3: force-activation curves (eq 3.25)", fontsize=9)
-    _legend(fig, col)
+    _legend(fig, col, failed)
     fig.subplots_adjust(right=0.88, wspace=0.3)
     return _save(fig, path)
 
@@ -445,6 +499,7 @@ def fig_4_4(m, path, acts=ACTS_4_4):
     col = _colors(m.index)
     fig, axes = plt.subplots(len(acts), 2, figsize=(9, 2.6 * len(acts)), squeeze=False)
     L = np.linspace(1.0, 2.4, 200)
+    failed = [an for an, p in m.iterrows() if not (math.isfinite(p["curv_hyp"]) and math.isfinite(p["Fmax"]))]
     for i, act in enumerate(acts):
         for an, p in m.iterrows():
             if not math.isfinite(p["curv_hyp"]):
@@ -453,13 +508,16 @@ def fig_4_4(m, path, acts=ACTS_4_4):
             axes[i][0].plot(L, y, color=col[an])
             if math.isfinite(p["Fmax"]):
                 axes[i][1].plot(L, p["Fmax"] * y, color=col[an])
-        axes[i][0].set_ylabel(f"act {act:g}\nforce / Fmax")
+        axes[i][0].set_ylabel("force / Fmax")
         axes[i][1].set_ylabel("force (mN)")
+        for j in (0, 1):  # the thesis's panels a1-c1 (normalised) and a2-c2 (absolute), activation upper right
+            axes[i][j].set_title(f"{chr(ord('a') + i)}{j + 1})", fontsize=9, loc="left")
+            _corner(axes[i][j], f"{act:g}")
     for ax in axes[-1]:
         ax.set_xlabel("fibre length (mm)")
     fig.suptitle("Fig 4.4: force-length curves, normalised (left) and absolute (right)", fontsize=9)
-    _legend(fig, col)
-    fig.subplots_adjust(right=0.88, wspace=0.3, hspace=0.3)
+    _legend(fig, col, failed)
+    fig.subplots_adjust(right=0.88, wspace=0.3, hspace=0.35, top=0.93)
     return _save(fig, path)
 
 
@@ -467,14 +525,17 @@ def fig_4_5(m, path):
     col = _colors(m.index)
     fig, ax = plt.subplots(figsize=(6, 4))
     a = np.linspace(0, 1, 200)
+    failed = []
     for an, p in m.iterrows():
         if math.isfinite(p["vmax_inf"]):
             fv = ForceVelocity(p["vmax_inf"], 1.0, -2.0)  # v0, c_neg do not enter vmax(act)
             ax.plot(a, fv.vmax(a), color=col[an])
+        else:
+            failed.append(an)
     ax.set_xlabel("activation")
     ax.set_ylabel("vmax (mm/s)")
     ax.set_title("Fig 4.5: vmax vs activation (eq 3.35)", fontsize=9)
-    _legend(fig, col)
+    _legend(fig, col, failed)
     fig.subplots_adjust(right=0.85)
     return _save(fig, path)
 
@@ -482,6 +543,7 @@ def fig_4_5(m, path):
 def fig_4_6(m, points, path, acts=(0.2, 0.3, 0.4, 1.0)):
     col = _colors(m.index)
     fig, axes = plt.subplots(len(acts), 2, figsize=(9, 2.4 * len(acts)), squeeze=False)
+    failed = [an for an, p in m.iterrows() if not (_partial(p)["velocity"] and _partial(p)["activation"])]
     for i, act in enumerate(acts):
         for an, p in m.iterrows():
             c = _partial(p)
@@ -496,13 +558,18 @@ def fig_4_6(m, points, path, acts=(0.2, 0.3, 0.4, 1.0)):
                 g = q[np.isclose(q["activation"], act)]
                 axes[i][0].plot(g["velocity_mm_s"], g["f2_mN"] / p["Fmax"], "s", mfc="none", color=col[an], ms=3)
                 axes[i][1].plot(g["velocity_mm_s"], g["f2_mN"], "s", mfc="none", color=col[an], ms=3)
-        axes[i][0].set_ylabel(f"act {act:g}\nforce / Fmax")
+        axes[i][0].set_ylabel("force / Fmax")
         axes[i][1].set_ylabel("force (mN)")
+        for j in (0, 1):  # panels a1-d1 (normalised, left), a2-d2 (absolute, right); activation upper right
+            axes[i][j].set_title(f"{chr(ord('a') + i)}{j + 1})" + (" predicted" if i == len(acts) - 1 else ""),
+                                 fontsize=9, loc="left")
+            _corner(axes[i][j], f"{act:g}")
+            axes[i][j].axvline(0, color="0.7", lw=0.5)
     for ax in axes[-1]:
-        ax.set_xlabel("shortening velocity (mm/s)")
+        ax.set_xlabel("contraction velocity (mm/s, shortening > 0)")
     fig.suptitle("Fig 4.6: force-velocity curves, normalised (left) and absolute (right)", fontsize=9)
-    _legend(fig, col)
-    fig.subplots_adjust(right=0.88, wspace=0.3, hspace=0.35)
+    _legend(fig, col, failed)
+    fig.subplots_adjust(right=0.88, wspace=0.3, hspace=0.35, top=0.94)
     return _save(fig, path)
 
 
@@ -579,11 +646,14 @@ def fig_4_8(animal, p, path):
         L = np.linspace(1.0, 2.2, 200)
         fl = ForceLength(p["curv_hyp"])
         for x in (0.2, 0.4):
-            axes[1].plot(L, fl.relative(L, x), label=f"act {x:g}")
+            (line,) = axes[1].plot(L, fl.relative(L, x))
+            # the activation level on the right hand side of panel b, as in the thesis
+            axes[1].annotate(f"{x:g}", (L[-1], float(fl.relative(L[-1], x))), xytext=(4, 0),
+                             textcoords="offset points", va="center", fontsize=8, color=line.get_color())
         axes[1].annotate("", xy=(REST_LENGTH_MM, fl.relative(REST_LENGTH_MM, 0.4)),
                          xytext=(REST_LENGTH_MM, fl.relative(REST_LENGTH_MM, 0.2)), arrowprops=dict(arrowstyle="<->"))
         axes[1].axvline(REST_LENGTH_MM, color="0.7", lw=0.5)
-        axes[1].legend(fontsize=7)
+        axes[1].set_xlim(L[0] - 0.05, L[-1] + 0.12)
     axes[1].set_xlabel("fibre length (mm)")
     axes[1].set_ylabel("force / Fmax")
     axes[1].set_title("b) force-length at act 0.2 and 0.4", fontsize=9)
@@ -600,13 +670,15 @@ def fig_4_9(m, path):
     axes[0].plot(A, force_difference_fa(A, B_med), "k-")
     axes[0].axvspan(np.nanmin(m["A"]), np.nanmax(m["A"]), color="0.9")
     axes[0].set_xlabel("A")
-    axes[0].set_title(f"a) B fixed at {B_med:.3g}", fontsize=9)
+    axes[0].set_title("a) varying A", fontsize=9, loc="left")
+    _corner(axes[0], f"B = {B_med:.3g}", "upper left")  # the fixed value in the top left corner, as in the thesis
     axes[1].plot(B, force_difference_fa(A_med, B), "k-")
     axes[1].axvspan(np.nanmin(m["B"]), np.nanmax(m["B"]), color="0.9")
     axes[1].set_xlabel("B")
-    axes[1].set_title(f"b) A fixed at {A_med:.3g}", fontsize=9)
+    axes[1].set_title("b) varying B", fontsize=9, loc="left")
+    _corner(axes[1], f"A = {A_med:.3g}", "upper left")
     for ax in axes:
-        ax.set_ylabel("force difference FA(0.4) - FA(0.2) (normalised)")
+        ax.set_ylabel("force difference FA(0.4) - FA(0.2) (F/Fmax)")
     fig.suptitle("Fig 4.9: effect of A and B on the force difference (shaded: range across muscles)", fontsize=9)
     return _save(fig, path)
 
@@ -617,7 +689,7 @@ def fig_4_10(m, path):
     ax.plot(c, force_difference_fl(c), "k-")
     ax.axvspan(np.nanmin(m["curv_hyp"]), np.nanmax(m["curv_hyp"]), color="0.9")
     ax.set_xlabel("curv_hyp")
-    ax.set_ylabel("force difference FL(0.4) - FL(0.2) at rest length")
+    ax.set_ylabel("force difference FL(0.4) - FL(0.2) at rest length (F/Fmax)")
     ax.set_title("Fig 4.10: effect of curv_hyp on the force difference (shaded: range across muscles)", fontsize=9)
     return _save(fig, path)
 

@@ -29,8 +29,12 @@ TITLE = {
 FIG_MUSCLES = ("pro", "ret", "lev", "dep", "flx", "ext")
 
 
-def save_png(fig, path: str | Path):
-    save_figure(fig, path, dpi=110)  # PNG + SVG twin
+# print resolution (issue 13: the Figs 2.2-2.5 were 825 x 1210 px at 110 dpi)
+FIGURE_DPI = 300
+
+
+def save_png(fig, path: str | Path, dpi: float = FIGURE_DPI):
+    save_figure(fig, path, dpi=dpi)  # PNG + SVG twin
 
 
 def kinematics_figure(run: pd.DataFrame, condition: str, t_start: float, t_end: float):
@@ -50,8 +54,11 @@ def kinematics_figure(run: pd.DataFrame, condition: str, t_start: float, t_end: 
         if stance.any():
             ax.fill_between(w["time_s"], 0, 1, where=stance, transform=ax.get_xaxis_transform(),
                             color="0.85", lw=0, zorder=0)
-    axes[-1].set_xlabel("simulated time [s] (grey: ground contact)")
-    fig.suptitle(TITLE.get(condition, condition), fontsize=10)
+    axes[-1].set_xlabel("simulated time [s]")
+    number = FIGURE_OF_CONDITION.get(condition)
+    title = TITLE.get(condition, condition)
+    title = f"{title} (grey: ground contact)"
+    fig.suptitle(f"Fig {number[4:].replace('_', '.')}: {title}" if number else title, fontsize=10)
     fig.tight_layout(h_pad=0.2)
     return fig
 

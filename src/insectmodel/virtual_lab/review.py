@@ -19,8 +19,12 @@ from insectmodel.plotting import save_figure  # noqa: E402
 
 
 
+# print resolution (issue 13: Figs 3.1, 3.2, 3.8, 3.10 and 3.13 were 825 x 572 px at 110 dpi)
+FIGURE_DPI = 300
+
+
 def _save(fig, path: Path) -> None:
-    save_figure(fig, path, dpi=110)  # PNG + SVG twin
+    save_figure(fig, path, dpi=FIGURE_DPI)  # PNG + SVG twin
 
 
 def _two_panel(title: str):
