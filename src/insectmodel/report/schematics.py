@@ -141,7 +141,7 @@ def _quick_release_figure(path, title, inset_text, velocity_inset: bool) -> Path
                      arrowprops={"arrowstyle": "->"})
     axes[1].axvline(t_rel, color="0.6", ls=":")
     axes[1].set_ylabel("force (a.u.)")
-    axes[1].text(0.12, 0.2, "position control\n(isometric)", fontsize=8)
+    axes[1].text(0.25, 0.2, "position control\n(isometric)", fontsize=8)  # right of the rising force
     axes[1].text(t_rel + 0.02, 0.2, "force control", fontsize=8)
     axes[2].plot(t, length, "k")
     axes[2].axvline(t_rel, color="0.6", ls=":")
@@ -163,8 +163,9 @@ def _quick_release_figure(path, title, inset_text, velocity_inset: bool) -> Path
         slope = (length[j1] - length[j0]) / (t[j1] - t[j0])
         tt = t[j0:j1 + 1]
         ins.plot(tt, length[j0] + slope * (tt - t[j0]), color="tab:red", lw=2)
-        ins.text(t[j1] + 0.004, length[j1] + 0.02, "slope over 20 ms = CE velocity", fontsize=7,
-                 color="tab:red", va="bottom", ha="left")
+        # between the L1 and L2 lines, right of the recoil: inside the inset, clear of the traces
+        ins.text(0.95, 0.6, "slope over 20 ms\n= CE velocity", fontsize=7, color="tab:red", va="center",
+                 ha="right", transform=ins.transAxes)
     ins.set_title(inset_text, fontsize=7)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
@@ -174,13 +175,13 @@ def _quick_release_figure(path, title, inset_text, velocity_inset: bool) -> Path
 def fig_3_2(path: Path | str) -> Path:
     return _quick_release_figure(
         path, "Fig 3.2  Quick release for series elasticity (schematic)",
-        "rapid SE step L$_1$→L$_2$, oscillation, slow shortening", velocity_inset=False)
+        "rapid SE step L$_1$→L$_2$,\noscillation, slow shortening", velocity_inset=False)  # 2 lines: clear of t_rel
 
 
 def fig_3_13(path: Path | str) -> Path:
     return _quick_release_figure(
         path, "Fig 3.13  Quick release for the force-velocity curve (schematic)",
-        "contraction velocity after the discontinuity", velocity_inset=True)
+        "contraction velocity\nafter the discontinuity", velocity_inset=True)
 
 
 # ---------------------------------------------------------------------------------------------- 3.3
