@@ -513,6 +513,19 @@ def fig_4_4(m, path, acts=ACTS_4_4):
         for j in (0, 1):  # the thesis's panels a1-c1 (normalised) and a2-c2 (absolute), activation upper right
             axes[i][j].set_title(f"{chr(ord('a') + i)}{j + 1})", fontsize=9, loc="left")
             _corner(axes[i][j], f"{act:g}")
+    cv = [float(p["curv_hyp"]) for _, p in m.iterrows() if math.isfinite(p["curv_hyp"])]
+    if cv:
+        # the thesis's arrow in a1: the peak of the normalised curve shifts to the left as activation rises
+        # (median curv_hyp; from the peak at the first level to the peak at the last)
+        fl = ForceLength(float(np.median(cv)))
+        peak = {act: float(L[np.argmax(fl.relative(L, act))]) for act in (acts[0], acts[-1])}
+        ax = axes[0][0]
+        lo, hi = ax.get_ylim()
+        ax.set_ylim(lo, hi + 0.25 * (hi - lo))  # headroom above the curves for the arrow
+        y = hi + 0.1 * (hi - lo)
+        ax.annotate("", xy=(peak[acts[-1]], y), xytext=(peak[acts[0]], y), arrowprops=dict(arrowstyle="->", color="0.3"))
+        ax.text(peak[acts[-1]] - 0.03, y, f"peak: act {acts[0]:g} to {acts[-1]:g}", ha="right", va="center",
+                fontsize=7, color="0.3")
     for ax in axes[-1]:
         ax.set_xlabel("fibre length (mm)")
     fig.suptitle("Fig 4.4: force-length curves, normalised (left) and absolute (right)", fontsize=9)
