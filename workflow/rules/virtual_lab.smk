@@ -14,9 +14,13 @@ VL_FIGS = ("fig_3_1", "fig_3_2", "fig_3_8", "fig_3_10", "fig_3_13")
 # outside the run directory differ once a finished run is moved or run with --directory elsewhere, and
 # made a copied run re-make every ideal animal; the digest is the same wherever the run lies.
 # The virtual muscle also evaluates the chapter-3 curve formulas (muscle/) and their compiled versions (jit.py).
+# Left out: the review plots and the passive-noise calibration study, which the generator never imports (a dpi
+# change in the review plots re-made every noise-free animal and everything downstream).
 _vl_pkg = Path(find_spec("insectmodel").submodule_search_locations[0])
 _vl_code = hashlib.sha256()
-for _module in sorted(_vl_pkg.glob("virtual_lab/*.py")) + sorted(_vl_pkg.glob("muscle/*.py")) + [_vl_pkg / "jit.py"]:
+_VL_NOT_GENERATOR = {"review.py", "passive_calibration.py"}
+_vl_modules = [p for p in sorted(_vl_pkg.glob("virtual_lab/*.py")) if p.name not in _VL_NOT_GENERATOR]
+for _module in _vl_modules + sorted(_vl_pkg.glob("muscle/*.py")) + [_vl_pkg / "jit.py"]:
     _vl_code.update(str(_module.relative_to(_vl_pkg)).encode())
     _vl_code.update(_module.read_bytes())
 VL_CODE_SHA256 = _vl_code.hexdigest()
