@@ -112,6 +112,38 @@ def test_cycle_analysis_on_known_transitions():
     assert fl["from_number"] == 0 and fl["to_state"] == "EL" and not fl["normal_loop_step"]
 
 
+def test_stance_fraction_on_known_transitions():
+    # forward leg: stance = the retraction states (GC on to GC off); 0.4 s of each 1 s cycle
+    rows, t = [], 0.0
+    for _ in range(4):
+        rows += [(t + 0.1, "PLE", "PDE", "ft_pos_ext"), (t + 0.5, "PDE", "RDF", "gc_ar"),
+                 (t + 0.7, "RDF", "RDE", "gc_not_ar"), (t + 0.8, "RDE", "RLE", "pep"), (t + 0.9, "RLE", "PLE", "not_gc")]
+        t += 1.0
+    assert analysis.stance_fraction(_tr(rows), "middle_forward", 4.0) == pytest.approx(0.4)
+    assert analysis.stance_fraction(_tr(rows), "middle_forward", 4.0, start_s=0.6) == pytest.approx((0.3 + 3 * 0.4) / 3.4)
+    assert analysis.summary(_tr(rows), "middle_forward", 4.0)["stance_fraction"] == pytest.approx(0.4)
+    # sideways: stance = FD
+    side = [(0.2, "EL", "ED", "ft_pos_ext"), (0.3, "ED", "FD", "gc_ar"), (0.8, "FD", "EL", "gc_not_ar")]
+    assert analysis.stance_fraction(_tr(side), "middle_sideways", 1.0) == pytest.approx(0.5)
+    assert analysis.stance_states("hind_forward") == {"RDF", "RLF", "RLE", "RDE"}
+    with pytest.raises(ValueError, match="must exceed start_s"):
+        analysis.stance_fraction(_tr(side), "middle_sideways", 1.0, start_s=1.0)
+
+
+@pytest.mark.parametrize("condition", STEPPING_OK)
+def test_stance_fraction_from_states_is_the_ground_contact_fraction(short_runs, condition):
+    """stepping_summary's stance fraction (from the controller's states) against the run's own ground contact:
+    equal for the forward legs (retraction is switched by GC), the sideways leg's lift-off after FD -> EL
+    (~7 ms of each ~650 ms cycle, docs/stepping.md) aside."""
+    res = short_runs[condition]
+    t = res.table[res.table.time_s >= START_S]
+    gc = float(t.ground_contact.mean())
+    st = analysis.stance_fraction(res.transitions, condition, SHORT_S, START_S)
+    tol = 0.02 if condition == "middle_sideways" else 0.005
+    assert abs(st - gc) < tol
+    assert 0.1 < st < 0.6
+
+
 def test_pipeline_writes_summary_and_table_2_1(tmp_path, short_runs):
     paths, half = [], []
     for c in STEPPING_OK:

@@ -112,6 +112,33 @@ def coordinated(sequence, normal) -> bool:
     return first == normal
 
 
+def stance_states(condition: str) -> frozenset[str]:
+    """The states in which the stepping leg is in stance (ground contact to lift-off).
+
+    Three-joint conditions: every retraction state, as the TC rule of Tables 2.9/2.11 ("RET: GC, PRO:
+    not GC") switches retraction on at ground contact and off at its loss.  Sideways (TC held, Table 2.4 a):
+    FD, entered at ground contact (ED -> FD) and left when not-AR ends the stance (FD -> EL); the lift-off
+    after it (the levator's few ms, docs/stepping.md) is not counted.
+    """
+    states = transition_table(condition)["states"]
+    if condition == "middle_sideways":
+        return frozenset({"FD"})
+    return frozenset(s for s in states if s.startswith("R"))
+
+
+def stance_fraction(transitions: pd.DataFrame, condition: str, duration_s: float, start_s: float = 0.0) -> float:
+    """Fraction of [start_s, duration_s] the controller spends in :func:`stance_states` (from the transitions)."""
+    if not duration_s > start_s:
+        raise ValueError(f"stance_fraction: duration_s ({duration_s}) must exceed start_s ({start_s})")
+    tr = transitions.sort_values("time_s", kind="stable")
+    times = np.concatenate([[0.0], tr["time_s"].to_numpy(float), [float(duration_s)]])
+    states = [normal_sequence(condition)[0]] + tr["to_state"].to_list()
+    stance = stance_states(condition)
+    t0, t1 = np.clip(times[:-1], start_s, duration_s), np.clip(times[1:], start_s, duration_s)
+    inside = sum(b - a for a, b, st in zip(t0, t1, states) if st in stance)
+    return float(inside / (duration_s - start_s))
+
+
 def summary(transitions: pd.DataFrame, condition: str, duration_s: float,
             sliding_max_dwell_s: float = DEFAULT_SLIDING_MAX_DWELL_S, start_s: float = 0.0) -> dict:
     """Stepping summary: cycles, mean period, period CV, conformity fraction (macro and strict)."""
@@ -132,6 +159,7 @@ def summary(transitions: pd.DataFrame, condition: str, duration_s: float,
         "coordination": float(np.mean([coordinated(q, normal_sequence(condition)) for q in c.sequences])) if c.n else 0.0,
         "strict_cycles": int(strict.n),
         "strict_conformity": float(strict.conforming.mean()) if strict.n else 0.0,
+        "stance_fraction": stance_fraction(transitions, condition, duration_s, start_s),
         "transitions": int(len(transitions)),
         "normal_sequence": "-".join(normal_sequence(condition)),
         "analysis_start_s": float(start_s),
