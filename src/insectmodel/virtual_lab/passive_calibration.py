@@ -191,13 +191,191 @@ def run(variants: Mapping[str, Mapping[str, Any]], realisations: int = 10, confi
     return pd.concat(rows, ignore_index=True), pd.DataFrame(summ)
 
 
+# ---------------------------------------------------------------------------------------------
+# what the thesis's passive numbers allow, whatever the preparation (issue 13, generator 1.3.0 open item)
+
+
+def readout_lengths_mm(settings: Mapping[str, Any] | None = None) -> np.ndarray:
+    """The four passive read-out lengths (mm): rest length + the passive protocol's offsets."""
+    from insectmodel.muscle import REST_LENGTH_MM
+
+    st = settings or load_settings()
+    return REST_LENGTH_MM + np.asarray(st["session"]["force_length_offsets_mm"], float)
+
+
+def _r2_log_linear(L, F):
+    """ln F = ln k1 + k2 L by linear least squares (an 'exponential trendline'): (k1 mN, R^2 in ln F)."""
+    y = np.log(F)
+    k2, c = np.polyfit(L, y, 1)
+    y_hat = c + k2 * L
+    return math.exp(c), 1.0 - float(np.sum((y - y_hat) ** 2)) / float(np.sum((y - y.mean()) ** 2))
+
+
+def readout_error_study(sds: Mapping[str, list[float]] | None = None, draws: int = 200, seed: int = 20261218,
+                        settings: Mapping[str, Any] | None = None) -> pd.DataFrame:
+    """Independent read-out errors at the four read-outs of ten muscles, without any simulation.
+
+    For each error model (``rel``: F x exp(sd N), ``abs``: F + sd N mN, the force-space fit
+    :func:`fit_passive` and its R^2; ``log``: the same relative error, fitted and scored as a log-linear
+    regression) and size, ``draws`` sets of ten fits, for two populations: the generating curves of
+    Table 4.1 (what the virtual lab does) and ten *identical* muscles (the curve through the geometric
+    mean of the Table 4.1 curves at the read-out lengths: all of the printed k1 spread would be
+    estimation error).  Per row: medians over the draws of the k1 fold, the mean and sd of the ten
+    R^2, and the fraction of draws meeting both of issue 13's criteria (k1 fold within 2 x of the thesis's,
+    mean R^2 within the thesis's sd of its mean, the calibration's criteria in :func:`main`)."""
+    sds = sds or {"rel": [0.0, 0.1, 0.15, 0.2, 0.25, 0.3], "abs": [0.12, 0.2, 0.3, 0.4, 0.5],
+                  "log": [0.1, 0.15, 0.2, 0.22, 0.25]}
+    th = thesis_passive()
+    t41 = table_4_1()
+    K1 = t41["k1"].to_numpy(float) * 1e-3  # uN -> mN
+    K2 = t41["k2"].to_numpy(float)
+    L = readout_lengths_mm(settings)
+    lnF = np.log(K1[:, None]) + K2[:, None] * L[None, :]
+    k2_same, lnk1_same = np.polyfit(L, lnF.mean(axis=0), 1)
+    pops = {"table_4_1": (K1, K2), "identical": (np.full(K1.size, math.exp(lnk1_same)), np.full(K2.size, k2_same))}
+    rng = np.random.default_rng(seed)
+    rows = []
+    for kind, values in sds.items():
+        for sd in values:
+            for pop, (k1, k2) in pops.items():
+                folds, means, sds_r2 = [], [], []
+                for _ in range(draws):
+                    F = k1[:, None] * np.exp(k2[:, None] * L[None, :])
+                    e = rng.standard_normal(F.shape)
+                    G = F + sd * e if kind == "abs" else F * np.exp(sd * e)
+                    G = np.maximum(G, 1e-3)  # a read-out at or below zero: kept at 1 uN (fit needs F > 0)
+                    ks, r2s = [], []
+                    for i in range(G.shape[0]):
+                        if kind == "log":
+                            k, r2 = _r2_log_linear(L, G[i])
+                        else:
+                            res = fit_passive(L, G[i])
+                            if not res.ok:
+                                continue
+                            k, r2 = res.params["k1"] * 1e-3, res.r2
+                        ks.append(k)
+                        r2s.append(r2)
+                    ks, r2s = np.asarray(ks), np.asarray(r2s)
+                    folds.append(ks.max() / ks.min())
+                    means.append(r2s.mean())
+                    sds_r2.append(r2s.std(ddof=1))
+                folds, means = np.asarray(folds), np.asarray(means)
+                both = ((folds >= th["k1_fold"] / 2) & (folds <= th["k1_fold"] * 2)
+                        & (np.abs(means - th["r2_mean"]) <= th["r2_sd"]))
+                rows.append({"error": kind, "sd": sd, "population": pop, "k1_fold": float(np.median(folds)),
+                             "r2_mean": float(np.median(means)), "r2_sd": float(np.median(sds_r2)),
+                             "both": float(both.mean())})
+    return pd.DataFrame(rows)
+
+
+def systematic_study(settings: Mapping[str, Any] | None = None) -> pd.DataFrame:
+    """Systematic (the same in every muscle) departures of the four read-outs from eq 3.1, at sizes up to
+    beyond what is physically plausible, applied to the Table 4.1 curves: the force-space fit's R^2 (mean,
+    sd over the ten), the log-linear R^2 and the k1 fold.  Candidates (docs/virtual-lab.md):
+    a titin-like linear component beside the collagen-like exponential (share of the force at rest length,
+    slack 0.3 mm below rest); the first read-out (after the shortening) on the unloading branch of the
+    hysteresis loop; a QLV element with a long slow branch read at the thesis's fixed times (60, 80, 100 s
+    after the stretches, each ramp 2 s after the previous read-out, only the slow branch left)."""
+    t41 = table_4_1()
+    K1 = t41["k1"].to_numpy(float) * 1e-3
+    K2 = t41["k2"].to_numpy(float)
+    L = readout_lengths_mm(settings)
+    rest = float(L[2])
+    steps, reads = np.array([0.0, 62.0, 144.0]), np.array([60.0, 142.0, 244.0])
+
+    def linear_exp(share):
+        def f(k1, k2):
+            kl = share * k1 * math.exp(k2 * rest) / 0.3
+            return kl * (L - (rest - 0.3)) + (1.0 - share) * k1 * np.exp(k2 * L)
+        return f
+
+    def unloading(h):
+        return lambda k1, k2: k1 * np.exp(k2 * L) * np.array([1.0 - h, 1.0, 1.0, 1.0])
+
+    def qlv(g, w, tau):
+        def f(k1, k2):
+            st = k1 * np.exp(k2 * L)
+            out, d = st.copy(), np.diff(st)
+            for i in range(3):
+                for j in range(i + 1):
+                    out[i + 1] += d[j] * ((g + (1 - g) * w * math.exp(-(reads[i] - steps[j]) / tau)) / g - 1.0)
+            return out
+        return f
+
+    cands = {"pure eq 3.1": lambda k1, k2: k1 * np.exp(k2 * L)}
+    cands.update({f"linear + exponential, linear share {s:g} at rest": linear_exp(s) for s in (0.3, 0.5, 0.7, 0.9)})
+    cands.update({f"first read-out {h:.0%} low (unloading branch)": unloading(h) for h in (0.1, 0.3, 0.5)})
+    cands.update({f"QLV g_inf {g:g}, slow branch {w:g} of 1-g_inf, {tau:g} s": qlv(g, w, tau)
+                  for g, w, tau in ((0.2, 0.15, 50.0), (0.2, 0.5, 300.0), (0.15, 0.8, 1000.0))})
+    rows = []
+    for name, fn in cands.items():
+        ks, r2s, r2l = [], [], []
+        for k1, k2 in zip(K1, K2):
+            F = fn(k1, k2)
+            res = fit_passive(L, F)
+            ks.append(res.params["k1"])
+            r2s.append(res.r2)
+            r2l.append(_r2_log_linear(L, F)[1])
+        ks = np.asarray(ks)
+        rows.append({"candidate": name, "r2_mean": float(np.mean(r2s)), "r2_sd": float(np.std(r2s, ddof=1)),
+                     "r2_log_mean": float(np.mean(r2l)), "k1_fold": float(ks.max() / ks.min())})
+    return pd.DataFrame(rows)
+
+
+def table_4_1_pivot(settings: Mapping[str, Any] | None = None) -> dict[str, float]:
+    """The length at which the Table 4.1 passive curves spread least: -slope of ln k1 on k2 (Fig 4.7's
+    correlation), beside the two fits' pivots (where the fitted force is uncorrelated with k2): the mean
+    read-out length (log-linear fit) and the F^2-weighted mean (force-space fit, median Table 4.1 k2)."""
+    t41 = table_4_1()
+    k2 = t41["k2"].to_numpy(float)
+    slope = float(np.polyfit(k2, np.log(t41["k1"].to_numpy(float)), 1)[0])
+    L = readout_lengths_mm(settings)
+    w = np.exp(2.0 * float(np.median(k2)) * L)
+    return {"pivot_table_4_1_mm": -slope, "pivot_log_linear_fit_mm": float(L.mean()),
+            "pivot_force_fit_mm": float(np.sum(w * L) / np.sum(w)),
+            "r_lnk1_k2": float(np.corrcoef(k2, np.log(t41["k1"].to_numpy(float)))[0, 1])}
+
+
+def extracted_fits(results: str | Path = "results") -> pd.DataFrame:
+    """The passive fits of the extracted read-outs in ``results/extraction/<animal>/points.tsv``: the force-space
+    fit's k1 and R^2 (as the fits stage) beside the log-linear regression's k1 and R^2 in ln F."""
+    rows = []
+    for f in sorted(Path(results, "extraction").glob("*/points.tsv")):
+        p = pd.read_csv(f, sep="\t")
+        p = p[(p["curve"] == "passive") & (p["used"] == 1)]
+        L, F = p["length_mm"].to_numpy(float), p["force_mN"].to_numpy(float)
+        if L.size < 3 or not (F > 0).all():
+            continue
+        res = fit_passive(L, F)
+        k1_log, r2_log = _r2_log_linear(L, F)
+        rows.append({"animal": f.parent.name, "k1": res.params.get("k1", math.nan), "r2": res.r2,
+                     "k1_log_linear": k1_log * 1e3, "r2_log_linear": r2_log})
+    return pd.DataFrame(rows)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--realisations", type=int, default=10)
     ap.add_argument("--variant", nargs="*", default=None, help=f"names of {sorted(VARIANTS)}")
     ap.add_argument("--cache", default=None, help="folder for the noise-free passive traces (npz)")
     ap.add_argument("--out", default=None, help="write the per-animal fits here (TSV)")
+    ap.add_argument("--bounds", action="store_true", help="only the simulation-free study of what the thesis's "
+                    "passive numbers allow (read-out error models, systematic departures, Table 4.1 pivot)")
+    ap.add_argument("--draws", type=int, default=200, help="--bounds: sets of ten fits per error model and size")
     a = ap.parse_args(argv)
+    if a.bounds:
+        pd.set_option("display.width", 200)
+        print("pivot lengths (mm):", {k: round(v, 3) for k, v in table_4_1_pivot().items()})
+        print(systematic_study().round(4).to_string(index=False))
+        print(readout_error_study(draws=a.draws).round(3).to_string(index=False))
+        ex = extracted_fits()
+        if len(ex):
+            print("extracted read-outs (results/extraction):")
+            print(ex.round(4).to_string(index=False))
+            print(f"R2 {ex.r2.mean():.4f} +- {ex.r2.std(ddof=1):.4f}, log-linear R2 {ex.r2_log_linear.mean():.4f} "
+                  f"+- {ex.r2_log_linear.std(ddof=1):.4f}; k1 fold {ex.k1.max() / ex.k1.min():.2f}, log-linear "
+                  f"{ex.k1_log_linear.max() / ex.k1_log_linear.min():.2f}")
+        return 0
     vs = {k: VARIANTS[k] for k in (a.variant or VARIANTS)}
     fits, summ = run(vs, a.realisations, cache=a.cache)
     if a.out:
