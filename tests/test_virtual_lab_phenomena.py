@@ -74,10 +74,12 @@ def test_slow_force_rise_and_slow_relaxation(a):
 
 
 @pytest.mark.parametrize("a", ["A", pytest.param("G", marks=pytest.mark.xfail(
-    strict=True, reason="known regression of virtual lab 1.2.1 (issue 13, eq 3.33 as Hill's continuation): G's "
-    "single twitch relaxes slowly (0.85 of its 1.2 mN s area within 100 ms), so at 100 Hz the train is only "
-    "1.50 x and at most 2.31 x the linear superposition (generator 1.3.0: 1.505 x and 2.33 x; the passive "
-    "recalibration does not touch it); the criterion is kept, not widened"))])
+    strict=True, reason="not a defect, the printed parameters (issue 13; benchmarks/twitch_summation_cause.py): "
+    "G's Gompertz B = 0.12 puts a single pulse's activation on the steep part of eq 3.25 (twitch 11.5 mN, 6 % of "
+    "Fmax; A: 1.6 mN), and with G's v0 = 0.23 mm/s the series spring's recoil lengthens the CE at several v0 during "
+    "relaxation, so eq 3.33 holds the twitch up (area 1.19 mN s, 0.82 without eccentric enhancement): the trains "
+    "are 1.51-2.33 x the linear superposition (3.06 x max without the enhancement); D (B = 0.12, v0 0.26, not "
+    "tested here) gives 1.13-1.76 x; the criterion is kept, not widened"))])
 def test_twitches_do_not_sum_linearly(a):
     """Trains produce 2-50 x the force a linear superposition of single twitches predicts, and the
     factor changes with frequency (a linear filter gives 1 at every frequency)."""
