@@ -162,6 +162,7 @@ fits:
     force_bandwidth_hz: 800          # first-order force transducer bandwidth (instrument property; null = none)
     force_bandwidth_rel_sd: 0.05     # its relative uncertainty (enters the intervals)
     ce_degree: 4                     # polynomial degree of the CE length in the recoil window
+    errors_in_variables: true        # recoil k3: remove the attenuation by the sqrt F regressor's sensor noise (Fuller 1987)
 
 population:
   # chapter 4 pooled results (issue 4)

@@ -136,6 +136,45 @@ def test_recoil_stiffness_removes_the_ce_shortening_that_biases_the_thesiss_step
     assert abs(recoil_se_stiffness(rel, None, degree=4)["k3"] / k3 - 1) > 0.05
 
 
+def _noisy_weak_releases(seed: int, sd_mN: float):
+    """Three releases of a weak muscle (F2 10-20 mN) with a stimulus pulse at 30 ms (quiet force before it) and
+    white sensor noise of ``sd_mN`` added after the transducer, as the virtual lab's sensors do."""
+    rng = np.random.default_rng(seed)
+    rel = []
+    for f2 in (10.0, 15.0, 20.0):
+        tr, res = _release_trace(12.0, 0.003, f1=3 * f2, f2=f2)
+        stim = np.where((tr.time_s >= 0.03) & (tr.time_s < 0.0305), 5.0, 0.0)
+        rel.append((Trace(tr.time_s, tr.length_mm, tr.force_mN + sd_mN * rng.standard_normal(tr.time_s.size),
+                          stim), res))
+    return rel
+
+
+def test_regressor_noise_variance_is_that_of_the_deconvolved_smoothed_sensor_noise():
+    from insectmodel.extraction.steps import regressor_noise_variance
+
+    (tr, _), = _noisy_weak_releases(5, 0.1)[:1]
+    a = math.exp(-2 * math.pi * 800.0 * 1e-4)
+    # 5-sample mean of (u_k - a u_(k-1)) / (1 - a): coefficients 1, 4 x (1 - a), -a over 5 (1 - a)
+    expected = 0.1**2 * (1 + 4 * (1 - a) ** 2 + a**2) / (25 * (1 - a) ** 2)
+    assert regressor_noise_variance(tr, 800.0, 5) == pytest.approx(expected, rel=0.25)  # ~230 samples
+    assert math.isnan(regressor_noise_variance(Trace(tr.time_s, tr.length_mm, tr.force_mN,
+                                                     np.zeros_like(tr.time_s)), 800.0))  # no stimulus: no window
+
+
+def test_errors_in_variables_removes_the_noise_attenuation_of_the_recoil_k3():
+    ols, eiv = [], []
+    for seed in range(6):
+        rel = _noisy_weak_releases(seed, 0.1)
+        ols.append(recoil_se_stiffness(rel, 800.0, _jackknife=False)["k3"] / 12.0 - 1)
+        eiv.append(recoil_se_stiffness(rel, 800.0, _jackknife=False, errors_in_variables=True)["k3"] / 12.0 - 1)
+    assert np.mean(ols) > 0.2  # noise in sqrt F attenuates its coefficient: k3 = 1 / slope^2 comes out high
+    assert abs(np.mean(eiv)) < 0.05
+    # without noise the switch changes nothing (no stimulus channel here: no noise estimate, plain least squares)
+    clean = [_release_trace(12.0, 0.003, f2=f2) for f2 in (30.0, 60.0, 80.0)]
+    assert recoil_se_stiffness(clean, 800.0, errors_in_variables=True)["k3"] == pytest.approx(
+        recoil_se_stiffness(clean, 800.0)["k3"], rel=1e-12)
+
+
 # ---- passive drift ---------------------------------------------------------------------------
 
 

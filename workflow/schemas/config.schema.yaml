@@ -267,6 +267,7 @@ properties:
           force_bandwidth_hz: {type: [number, "null"], exclusiveMinimum: 0}
           force_bandwidth_rel_sd: {type: number, minimum: 0}
           ce_degree: {type: integer, minimum: 1, maximum: 6}
+          errors_in_variables: {type: boolean}
     required: [k3_source, bootstrap_replicates, bootstrap_seed, ci_level]
   population:
     type: object

@@ -269,9 +269,28 @@ def deconvolve_first_order(force: np.ndarray, dt: float, bandwidth_hz: float | N
     return g
 
 
+def regressor_noise_variance(tr: Trace, bandwidth_hz: float | None, smooth_samples: int = 5,
+                             quiet_s: float = 0.15) -> float:
+    """Variance (mN^2) of the sensor noise in the force as :func:`recoil_se_stiffness` uses it (deconvolved with
+    ``bandwidth_hz``, then the centred ``smooth_samples`` moving average), measured on the quiet stretch of the same
+    trace before the first stimulus pulse (the resting muscle at a held length: only the sensor's noise and a slow
+    drift, removed by a straight line); the last ``quiet_s`` s before the pulse. NaN when there is no such stretch."""
+    pulses = tr.stim_pulse_times()
+    t_end = float(pulses[0]) - 0.005 if pulses.size else math.nan
+    m = (tr.time_s >= t_end - quiet_s) & (tr.time_s < t_end)
+    if not m.sum() > 10 * max(int(smooth_samples), 1):
+        return math.nan
+    g = moving_average(deconvolve_first_order(tr.force_mN, tr.dt, bandwidth_hz), smooth_samples)
+    t, y = tr.time_s[m], g[m]
+    trim = max(int(smooth_samples), 1)  # edge samples of the window average neighbours outside it: keep them out
+    t, y = t[trim:-trim], y[trim:-trim]
+    res = y - np.polyval(np.polyfit(t - t[0], y, 1), t - t[0])
+    return float(res @ res) / max(res.size - 2, 1)
+
+
 def recoil_se_stiffness(releases: list[tuple[Trace, dict]], bandwidth_hz: float | None = None, degree: int = 4,
                         skip_s: float = 5e-4, extra_s: float = 0.01, smooth_samples: int = 5,
-                        _jackknife: bool = True) -> dict:
+                        _jackknife: bool = True, errors_in_variables: bool = False) -> dict:
     """Series-elastic constant k3 (N/mm^2) from the recoil oscillation of shortening quick releases (issue 13;
     beyond the thesis, which reads k3 from the step L1 - L2, eq 3.7).
 
@@ -285,16 +304,29 @@ def recoil_se_stiffness(releases: list[tuple[Trace, dict]], bandwidth_hz: float 
     sqrt F and L both smoothed by the same centred ``smooth_samples`` moving average (linear, so the relation
     holds for the smoothed signals; it lowers the deconvolved force's noise, which as an error in the regressor
     would bias k3 up). The step's CE shortening during the recoil (which makes the thesis's k3 low) never
-    enters. Returns k3, its standard
+    enters.
+
+    ``errors_in_variables``: the regressor sqrt F carries the force sensor's noise (amplified by the deconvolution),
+    which attenuates its least-squares coefficient and so biases k3 up, most for weak muscles whose ring is small
+    against that noise. With this switch the fit is the method-of-moments estimator for a regressor with known error
+    variance (Fuller 1987, Measurement Error Models, section 2.2): the normal matrix's sqrt F entry is reduced by the
+    sum of the per-sample noise variances of sqrt F, var(F noise) / (4 F) (delta method), with var(F noise)
+    measured on each trace's own pre-stimulus stretch (:func:`regressor_noise_variance`). Returns k3, its standard
     error (from the fit; ``k3_se_jackknife`` over releases where there are three or more) and the number of
     releases and samples."""
     cols, ys, blocks = [], [], []
+    u_var = 0.0  # errors in variables: summed noise variance of the sqrt F regressor
     for k, (tr, r) in enumerate(releases):
         m = (tr.time_s >= r["t_step_s"] + skip_s) & (tr.time_s < r["t_slow_s"] + extra_s)
         if m.sum() < degree + 4:
             continue
         g = deconvolve_first_order(tr.force_mN, tr.dt, bandwidth_hz)
         h = moving_average(np.sqrt(np.clip(g, 0.0, None)), smooth_samples)
+        if errors_in_variables:
+            nv = regressor_noise_variance(tr, bandwidth_hz, smooth_samples)
+            if math.isfinite(nv):
+                gs = moving_average(g, smooth_samples)[m]
+                u_var += float(np.sum(nv / (4.0 * np.clip(gs, 1e-3, None))))
         tt = tr.time_s[m] - r["release_s"]
         blocks.append(np.column_stack([tt**j for j in range(degree + 1)] + [np.cumsum(g[m]) * tr.dt]))
         cols.append(h[m])
@@ -313,15 +345,27 @@ def recoil_se_stiffness(releases: list[tuple[Trace, dict]], bandwidth_hz: float 
         c0 += b.shape[1]
     X[:, -1] = np.concatenate(cols)
     y = np.concatenate(ys)
-    coef, *_ = np.linalg.lstsq(X, y, rcond=None)
+    if errors_in_variables and u_var > 0.0:
+        XtX = X.T @ X
+        XtX[-1, -1] -= u_var  # method of moments (Fuller 1987, 2.2): E[X'X] = X0'X0 + sum of the noise variances
+        try:
+            coef = np.linalg.solve(XtX, X.T @ y)
+        except np.linalg.LinAlgError:
+            return out
+        # share of the sqrt F regressor's variance (left after the CE columns) that is noise: the attenuation removed
+        hr = X[:, -1] - X[:, :-1] @ np.linalg.lstsq(X[:, :-1], X[:, -1], rcond=None)[0]
+        out["regressor_noise_share"] = u_var / float(hr @ hr)
+    else:
+        coef, *_ = np.linalg.lstsq(X, y, rcond=None)
+        XtX = X.T @ X
     slope = float(coef[-1])  # mm / sqrt(mN) = 1 / sqrt(k)
     if not slope > 0:
         return out
     res = y - X @ coef
     s2 = float(res @ res) / max(n - p, 1)
     try:
-        se_slope = math.sqrt(s2 * float(np.linalg.inv(X.T @ X)[-1, -1]))
-    except np.linalg.LinAlgError:
+        se_slope = math.sqrt(s2 * float(np.linalg.inv(XtX)[-1, -1]))
+    except (np.linalg.LinAlgError, ValueError):
         se_slope = math.nan
     k = 1.0 / slope**2 / 1e3  # eq 3.4: mN/mm^2 -> N/mm^2
     out.update(k3=k, k3_se=2.0 * k * se_slope / slope)
@@ -331,7 +375,8 @@ def recoil_se_stiffness(releases: list[tuple[Trace, dict]], bandwidth_hz: float 
         ks = []
         for j in range(len(releases)):
             kj = recoil_se_stiffness([x for i, x in enumerate(releases) if i != j], bandwidth_hz, degree, skip_s,
-                                     extra_s, smooth_samples, _jackknife=False)["k3"]
+                                     extra_s, smooth_samples, _jackknife=False,
+                                     errors_in_variables=errors_in_variables)["k3"]
             if math.isfinite(kj):
                 ks.append(kj)
         ks = np.asarray(ks)

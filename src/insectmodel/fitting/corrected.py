@@ -72,11 +72,13 @@ class CorrectionSettings:
     force_bandwidth_hz: float | None = 800.0  # first-order force transducer bandwidth (None: not deconvolved)
     force_bandwidth_rel_sd: float = 0.05  # its relative uncertainty
     ce_degree: int = 4  # polynomial degree of the CE length during the recoil window
+    errors_in_variables: bool = True  # recoil k3: correct the sqrt F regressor's sensor-noise attenuation (Fuller 1987)
 
     @classmethod
     def from_config(cls, cfg: dict | None) -> "CorrectionSettings":
         cfg = dict(cfg or {})
-        keys = {"fatigue", "recoil", "passive_drift", "force_bandwidth_hz", "force_bandwidth_rel_sd", "ce_degree"}
+        keys = {"fatigue", "recoil", "passive_drift", "force_bandwidth_hz", "force_bandwidth_rel_sd", "ce_degree",
+                "errors_in_variables"}
         unknown = sorted(set(cfg) - keys)
         if unknown:
             raise ValueError(f"fits.corrected: unknown key(s) {', '.join(unknown)}; known: {', '.join(sorted(keys))}")
@@ -85,7 +87,8 @@ class CorrectionSettings:
                 passive_drift=bool(cfg.get("passive_drift", False)),
                 force_bandwidth_hz=None if bw is None else float(bw),
                 force_bandwidth_rel_sd=float(cfg.get("force_bandwidth_rel_sd", 0.05)),
-                ce_degree=int(cfg.get("ce_degree", 4)))
+                ce_degree=int(cfg.get("ce_degree", 4)),
+                errors_in_variables=bool(cfg.get("errors_in_variables", cls.errors_in_variables)))
         if s.force_bandwidth_hz is not None and not s.force_bandwidth_hz > 0:
             raise ValueError(f"fits.corrected.force_bandwidth_hz must be > 0 or null, got {bw!r}")
         if not s.force_bandwidth_rel_sd >= 0:
@@ -235,17 +238,18 @@ def estimate_corrections(points: pd.DataFrame, fatigue: pd.DataFrame, folder: Pa
                 continue
             rel.append((tr, res))
             ids.append(tid)
-        bw, deg = settings.force_bandwidth_hz, settings.ce_degree
-        k3 = recoil_se_stiffness(rel, bw, deg)
+        bw, deg, eiv = settings.force_bandwidth_hz, settings.ce_degree, settings.errors_in_variables
+        k3 = recoil_se_stiffness(rel, bw, deg, errors_in_variables=eiv)
         k3["trials"] = ids
         if math.isfinite(k3["k3"]):
-            lower = recoil_se_stiffness(rel, bw, deg - 1, _jackknife=False)["k3"] if deg > 1 else k3["k3"]
+            lower = (recoil_se_stiffness(rel, bw, deg - 1, _jackknife=False, errors_in_variables=eiv)["k3"]
+                     if deg > 1 else k3["k3"])
             parts = {"fit": k3["k3_se"], "jackknife": k3.get("k3_se_jackknife", math.nan),
                      "ce_curve": abs(k3["k3"] - lower)}
             if bw:
                 d = settings.force_bandwidth_rel_sd
-                hi = recoil_se_stiffness(rel, bw * (1 + d), deg, _jackknife=False)["k3"]
-                lo = recoil_se_stiffness(rel, bw * (1 - d), deg, _jackknife=False)["k3"]
+                hi = recoil_se_stiffness(rel, bw * (1 + d), deg, _jackknife=False, errors_in_variables=eiv)["k3"]
+                lo = recoil_se_stiffness(rel, bw * (1 - d), deg, _jackknife=False, errors_in_variables=eiv)["k3"]
                 parts["bandwidth"] = abs(hi - lo) / 2.0
             noise = max(v for k, v in parts.items() if k in ("fit", "jackknife") and math.isfinite(v))
             k3["k3_sd"] = math.sqrt(noise**2 + sum(v**2 for k, v in parts.items()
