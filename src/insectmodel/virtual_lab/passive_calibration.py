@@ -212,7 +212,7 @@ def _r2_log_linear(L, F):
 
 
 def readout_error_study(sds: Mapping[str, list[float]] | None = None, draws: int = 200, seed: int = 20261218,
-                        settings: Mapping[str, Any] | None = None) -> pd.DataFrame:
+                        settings: Mapping[str, Any] | None = None, half_spread: bool = False) -> pd.DataFrame:
     """Independent read-out errors at the four read-outs of ten muscles, without any simulation.
 
     For each error model (``rel``: F x exp(sd N), ``abs``: F + sd N mN, the force-space fit
@@ -220,7 +220,8 @@ def readout_error_study(sds: Mapping[str, list[float]] | None = None, draws: int
     regression) and size, ``draws`` sets of ten fits, for two populations: the generating curves of
     Table 4.1 (what the virtual lab does) and ten *identical* muscles (the curve through the geometric
     mean of the Table 4.1 curves at the read-out lengths: all of the printed k1 spread would be
-    estimation error).  Per row: medians over the draws of the k1 fold, the mean and sd of the ten
+    estimation error); with ``half_spread`` also muscles halfway between the two (half the printed spread in
+    ln F at every length).  Per row: medians over the draws of the k1 fold, the mean and sd of the ten
     R^2, and the fraction of draws meeting both of issue 13's criteria (k1 fold within 2 x of the thesis's,
     mean R^2 within the thesis's sd of its mean, the calibration's criteria in :func:`main`)."""
     sds = sds or {"rel": [0.0, 0.1, 0.15, 0.2, 0.25, 0.3], "abs": [0.12, 0.2, 0.3, 0.4, 0.5],
@@ -233,6 +234,9 @@ def readout_error_study(sds: Mapping[str, list[float]] | None = None, draws: int
     lnF = np.log(K1[:, None]) + K2[:, None] * L[None, :]
     k2_same, lnk1_same = np.polyfit(L, lnF.mean(axis=0), 1)
     pops = {"table_4_1": (K1, K2), "identical": (np.full(K1.size, math.exp(lnk1_same)), np.full(K2.size, k2_same))}
+    if half_spread:  # curves halfway (in ln F at every read-out length) between each Table 4.1 curve and the mean
+        k2_h = (K2 + k2_same) / 2.0
+        pops["half_spread"] = (np.exp((np.log(K1) + lnk1_same) / 2.0), k2_h)
     rng = np.random.default_rng(seed)
     rows = []
     for kind, values in sds.items():
