@@ -23,7 +23,9 @@ def test_readout_lengths_are_the_protocols_four():
 
 
 def test_no_error_gives_table_4_1_back_and_errors_lower_r2():
-    df = pc.readout_error_study({"rel": [0.0, 0.25]}, draws=8, seed=1)
+    df = pc.readout_error_study({"rel": [0.0, 0.25]}, draws=8, seed=1, half_spread=True)
+    half = df[(df.sd == 0.0) & (df.population == "half_spread")].iloc[0]
+    assert half.k1_fold == pytest.approx(np.sqrt(_thesis_fold()), rel=0.01)  # half of ln(fold)
     zero = df[(df.sd == 0.0) & (df.population == "table_4_1")].iloc[0]
     assert zero.r2_mean == pytest.approx(1.0, abs=1e-9)
     assert zero.k1_fold == pytest.approx(_thesis_fold(), rel=0.01)  # Table 4.1's own 12.9-fold
