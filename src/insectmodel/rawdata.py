@@ -1019,11 +1019,14 @@ def stimulus_times_from_settings(row: pd.Series, pattern_loader=None) -> np.ndar
 # writing (used by the virtual lab and by importers)
 
 
-def write_trace(trace: Trace, path: Path | str, decimals: dict[str, int] | None = None) -> None:
+def write_trace(trace: Trace, path: Path | str, decimals: dict[str, int] | None = None,
+                compresslevel: int = 9) -> None:
     """Write a trace as CSV (gzip if the name ends in .gz), byte-reproducibly.
 
     ``decimals`` sets the printed precision per column (defaults: time 6, length 5, force 4,
-    stim 2), which is the recording resolution of the file.
+    stim 2), which is the recording resolution of the file.  ``compresslevel`` (gzip only): 9 for
+    recordings (raw_data); a lower level gives the same decompressed bytes at a fraction of the CPU
+    (the workflow's own intermediate recordings, issue 16).
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -1031,13 +1034,14 @@ def write_trace(trace: Trace, path: Path | str, decimals: dict[str, int] | None 
     dec.update(decimals or {})
     cols = [np.asarray(getattr(trace, c), dtype=float) for c in TRACE_COLUMNS]
     fmt = ",".join(f"%.{dec[c]}f" for c in TRACE_COLUMNS)
-    buf = io.StringIO()
-    buf.write(",".join(TRACE_COLUMNS) + "\n")
-    np.savetxt(buf, np.column_stack(cols), fmt=fmt, delimiter=",")
-    data = buf.getvalue().encode()
+    # the rows exactly as np.savetxt(fmt=fmt) prints them (the same %-format of the same floats), without
+    # its per-row numpy overhead (issue 16: half the CPU of writing a recording)
+    rows = np.column_stack(cols).tolist()
+    data = (",".join(TRACE_COLUMNS) + "\n" + "".join([fmt % tuple(r) + "\n" for r in rows])).encode()
     if path.name.endswith(".gz"):
         # mtime=0 and no file name in the header: identical bytes for identical data
-        with open(path, "wb") as raw, gzip.GzipFile(filename="", mode="wb", fileobj=raw, mtime=0, compresslevel=9) as gz:
+        with open(path, "wb") as raw, gzip.GzipFile(filename="", mode="wb", fileobj=raw, mtime=0,
+                                                    compresslevel=compresslevel) as gz:
             gz.write(data)
     else:
         path.write_bytes(data)

@@ -8,5 +8,6 @@ with script_logging(snakemake.log[0]) as log:
     animal = snakemake.wildcards.animal
     seed = int(snakemake.params.seed)
     va = make_animal(animal, seed, settings)
-    generate_animal(va, seed, snakemake.output[0], noise=False, settings=settings)
+    # gzip level 1: an intermediate read only by ideal_fit_animal; same decompressed bytes (issue 16)
+    generate_animal(va, seed, snakemake.output[0], noise=False, settings=settings, compresslevel=1)
     log.info("noise-free %s (seed %d) -> %s", animal, seed, snakemake.output[0])

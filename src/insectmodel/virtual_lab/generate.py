@@ -322,7 +322,8 @@ def recording_date(seed: int) -> str:
 
 
 def write_animal_folder(va: VirtualAnimal, seed: int, out_dir: str | Path, plans: list[TrialPlan],
-                        sims: Mapping[str, SimulatedTrial], settings: Mapping[str, Any], noise: bool) -> Path:
+                        sims: Mapping[str, SimulatedTrial], settings: Mapping[str, Any], noise: bool,
+                        compresslevel: int = 9) -> Path:
     out = Path(out_dir)
     (out / "traces").mkdir(parents=True, exist_ok=True)
     gen = settings["generator"]
@@ -347,7 +348,7 @@ def write_animal_folder(va: VirtualAnimal, seed: int, out_dir: str | Path, plans
             continue
         r = sims[p.trial_id].recorded
         tr = rawdata.Trace(r["time_s"], r["length_mm"], r["force_mN"], r["stim_V"])
-        rawdata.write_trace(tr, out / "traces" / f"{p.trial_id}.csv.gz", DECIMALS)
+        rawdata.write_trace(tr, out / "traces" / f"{p.trial_id}.csv.gz", DECIMALS, compresslevel=compresslevel)
     names = sorted({p.stim_pattern for p in plans if p.stim_pattern and p.trial_id in sims})
     if names:
         pats = all_patterns(settings["patterns"])
@@ -374,7 +375,8 @@ def generate_animal(params, seed: int, out_dir: str | Path, noise: bool = True,
                     settings: Mapping[str, Any] | None = None, animal_id: str | None = None,
                     physiological: bool | None = None, protocols: Iterable[str] | None = None,
                     substeps: Mapping[str, int] | None = None, ddf_dir: str | Path | None = None,
-                    lever: Mapping[str, Any] | None = None, engine: str = "compiled") -> VirtualAnimal:
+                    lever: Mapping[str, Any] | None = None, engine: str = "compiled",
+                    compresslevel: int = 9) -> VirtualAnimal:
     """Simulate one animal's session and write ``out_dir`` (its folder name should be the animal id).
 
     ``params``: a :class:`VirtualAnimal`, :class:`HillParameters` (+ draws from ``seed``), a mapping
@@ -384,6 +386,8 @@ def generate_animal(params, seed: int, out_dir: str | Path, noise: bool = True,
     ``ddf_dir``: also write the same recordings as Aurora DMC files there, one per trial, with no
     trial sheet (:mod:`insectmodel.virtual_lab.dmc`), in the lever frame ``lever``
     (``rest_position_mm``, ``invert_position``, ``gear_ratio``; default a zeroed, upright 1:1 lever).
+    ``compresslevel``: gzip level of the trace files (9 for recordings; the workflow's noise-free
+    regenerations use 1: the same decompressed bytes at a fraction of the CPU, issue 16).
     """
     settings = settings or load_settings()
     out_dir = Path(out_dir)
@@ -391,7 +395,7 @@ def generate_animal(params, seed: int, out_dir: str | Path, noise: bool = True,
     if va.animal_id != out_dir.name:
         raise ValueError(f"generate_animal: the folder name {out_dir.name!r} must equal the animal id {va.animal_id!r}")
     plans, sims = simulate_session(va, seed, noise, settings, physiological, protocols, substeps, engine)
-    write_animal_folder(va, seed, out_dir, plans, sims, settings, noise)
+    write_animal_folder(va, seed, out_dir, plans, sims, settings, noise, compresslevel)
     if ddf_dir is not None:
         from .dmc import write_session_ddf
 
