@@ -27,6 +27,7 @@ The flexor keeps the linear chapter-2 model (no flexor parameter set was measure
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -198,7 +199,9 @@ class AttachedExtensor:
         self.level = -1.0  # no command yet
         self.rate = 0.0
         self.rows: list[tuple] = []
-        self._loop_step = hk.loop_step
+        # step(): the compiled loop step with its arguments bound once (a C-level partial: no Python
+        # frame per physics step; issue 16)
+        self.step = functools.partial(hk.loop_step, self.ws, self.F, self.P, self.sens, self.qfrc)
 
     def command(self, acts):
         """Extensor level -> spike rate -> drive; the linear extensor actuator gets 0."""
@@ -216,9 +219,6 @@ class AttachedExtensor:
         self.rate = rate
         self.ws[self.hk.WS_DRIVE] = rate * self._drive_per_hz
         return (acts[0], acts[1], acts[2], acts[3], acts[4], 0.0)
-
-    def step(self):
-        self._loop_step(self.ws, self.F, self.P, self.sens, self.qfrc)
 
     def record(self):
         ws, hk = self.ws, self.hk

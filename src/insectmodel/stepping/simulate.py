@@ -124,11 +124,14 @@ def setup(cfg: RunConfig) -> Setup:
 def hold_controls(model: mujoco.MjModel, params: dict) -> np.ndarray:
     """Supporting legs' activations: hold / fmax_scale, so both muscles of a pair pull equally at rest."""
     hold = np.empty(model.nu)
+    scale = {}  # leg type -> fmax_scale (one leg_params merge per leg type, not per actuator)
     for i in range(model.nu):
         name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_ACTUATOR, i)
         leg_name, muscle = name.split("_")
         lt = body.LEG_TYPES[int(leg_name[1]) - 1]
-        hold[i] = params["hold_activation"] / body.leg_params(params, lt)["fmax_scale"][muscle]
+        if lt not in scale:
+            scale[lt] = body.leg_params(params, lt)["fmax_scale"]
+        hold[i] = params["hold_activation"] / scale[lt][muscle]
     return hold
 
 
@@ -214,6 +217,8 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
     # the memoryless controller; docs/stepping.md "Sensed FT velocity")
     kf = lowpass_gain(cfg.control_interval_s, s.params["fco_velocity_tau_s"])
     gvf = None
+    mj_step = mujoco.mj_step
+    ext_step = ext.step if ext is not None else None
     w0 = time.perf_counter()
     j = 0
     for k in range(n):
@@ -266,9 +271,9 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
             j += 1
         if cb_every and k % cb_every == 0:
             callback(m, d)
-        if ext is not None:
-            ext.step()  # muscle state over [t, t + dt], its torque applied during this mj_step
-        mujoco.mj_step(m, d)
+        if ext_step is not None:
+            ext_step()  # muscle state over [t, t + dt], its torque applied during this mj_step
+        mj_step(m, d)
     wall = time.perf_counter() - w0
     rec_f = rec_f[:j]
     table = pd.DataFrame(
