@@ -104,3 +104,26 @@ def test_trace_errors(tmp_path):
         rawdata.read_trace(gz)
     with pytest.raises(RawDataError, match="unsupported trace file type"):
         rawdata.read_trace(tmp_path / "t.xlsx")
+
+
+def test_write_trace_prints_what_savetxt_prints_and_compresslevel_keeps_the_content(tmp_path):
+    """Issue 16: write_trace formats rows itself; the text must stay np.savetxt's (the reference), byte for
+    byte, including signs of zero, rounding halves and nan; a lower gzip level changes only the compression."""
+    import io
+
+    rng = np.random.default_rng(16)
+    n = 2000
+    length = rng.normal(3.0, 1.0, n)
+    length[:4] = [-0.0, 0.000005, -0.000005, np.nan]  # edge cases of %.5f
+    tr = rawdata.Trace(np.arange(n) * 1e-4, length, rng.normal(40.0, 30.0, n), rng.choice([0.0, 5.0], n))
+    rawdata.write_trace(tr, tmp_path / "t.csv")
+    cols = [np.asarray(getattr(tr, c), float) for c in rawdata.TRACE_COLUMNS]
+    buf = io.StringIO()
+    buf.write(",".join(rawdata.TRACE_COLUMNS) + "\n")
+    np.savetxt(buf, np.column_stack(cols), fmt="%.6f,%.5f,%.4f,%.2f", delimiter=",")
+    assert (tmp_path / "t.csv").read_bytes() == buf.getvalue().encode()
+    rawdata.write_trace(tr, tmp_path / "t9.csv.gz")
+    rawdata.write_trace(tr, tmp_path / "t1.csv.gz", compresslevel=1)
+    assert (tmp_path / "t9.csv.gz").read_bytes() != (tmp_path / "t1.csv.gz").read_bytes()
+    assert gzip.decompress((tmp_path / "t1.csv.gz").read_bytes()) == buf.getvalue().encode()
+    assert gzip.decompress((tmp_path / "t9.csv.gz").read_bytes()) == buf.getvalue().encode()
