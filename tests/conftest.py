@@ -74,3 +74,20 @@ def write_small_animal(folder: Path, animal_id: str | None = None) -> Path:
 @pytest.fixture
 def small_animal(tmp_path) -> Path:
     return write_small_animal(tmp_path / "X1")
+
+
+# Modules whose fixtures or tests run the workflow (seconds to minutes each), costliest first. Under
+# pytest-xdist (README's test command: `-n 2 --dist loadfile --no-loadscope-reorder`) each module runs
+# whole on one worker (module fixtures such as the .test run are made once) and the workers take modules
+# in collection order, so these go first: the long ones then overlap instead of one of them starting last
+# while the other worker sits idle. A serial run keeps pytest's own order.
+_COSTLY_FIRST = ("test_workflow_test_config.py", "test_slurm_executor.py", "test_report_workflow.py",
+                 "test_intake_workflow.py", "test_simulation_pipeline.py", "test_fits_workflow.py",
+                 "test_workflow.py", "test_workflow_conventions.py")
+
+
+def pytest_collection_modifyitems(session, config, items):
+    if not hasattr(config, "workerinput"):  # not an xdist worker
+        return
+    rank = {name: i for i, name in enumerate(_COSTLY_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))  # stable: the rest keep their order
