@@ -80,8 +80,11 @@ def small_animal(tmp_path) -> Path:
 # pytest-xdist (README's test command: `-n 2 --dist loadfile --no-loadscope-reorder`) each module runs
 # whole on one worker (module fixtures such as the .test run are made once) and the workers take modules
 # in collection order, so these go first: the long ones then overlap instead of one of them starting last
-# while the other worker sits idle. A serial run keeps pytest's own order.
-_COSTLY_FIRST = ("test_workflow_test_config.py", "test_slurm_executor.py", "test_report_workflow.py",
+# while the other worker sits idle. xdist hands each worker two modules at the start, so the third module
+# waits on the first worker until the .test run is done: a cheap one goes there. A serial run keeps
+# pytest's own order.
+_COSTLY_FIRST = ("test_workflow_test_config.py", "test_slurm_executor.py", "test_workflow_structure.py",
+                 "test_report_workflow.py",
                  "test_intake_workflow.py", "test_simulation_pipeline.py", "test_fits_workflow.py",
                  "test_workflow.py", "test_workflow_conventions.py")
 
