@@ -270,18 +270,20 @@ def deconvolve_first_order(force: np.ndarray, dt: float, bandwidth_hz: float | N
 
 
 def regressor_noise_variance(tr: Trace, bandwidth_hz: float | None, smooth_samples: int = 5,
-                             quiet_s: float = 0.15) -> float:
+                             quiet_s: float = 0.15, smoothed: np.ndarray | None = None) -> float:
     """Variance (mN^2) of the sensor noise in the force as :func:`recoil_se_stiffness` uses it (deconvolved with
     ``bandwidth_hz``, then the centred ``smooth_samples`` moving average), measured on the quiet stretch of the same
     trace before the first stimulus pulse (the resting muscle at a held length: only the sensor's noise and a slow
-    drift, removed by a straight line); the last ``quiet_s`` s before the pulse. NaN when there is no such stretch."""
+    drift, removed by a straight line); the last ``quiet_s`` s before the pulse. NaN when there is no such stretch.
+    ``smoothed``: that deconvolved, averaged force of the whole trace where the caller has it already."""
     pulses = tr.stim_pulse_times()
     t_end = float(pulses[0]) - 0.005 if pulses.size else math.nan
     m = (tr.time_s >= t_end - quiet_s) & (tr.time_s < t_end)
     if not m.sum() > 10 * max(int(smooth_samples), 1):
         return math.nan
-    g = moving_average(deconvolve_first_order(tr.force_mN, tr.dt, bandwidth_hz), smooth_samples)
-    t, y = tr.time_s[m], g[m]
+    if smoothed is None:
+        smoothed = moving_average(deconvolve_first_order(tr.force_mN, tr.dt, bandwidth_hz), smooth_samples)
+    t, y = tr.time_s[m], smoothed[m]
     trim = max(int(smooth_samples), 1)  # edge samples of the window average neighbours outside it: keep them out
     t, y = t[trim:-trim], y[trim:-trim]
     res = y - np.polyval(np.polyfit(t - t[0], y, 1), t - t[0])
@@ -323,10 +325,10 @@ def recoil_se_stiffness(releases: list[tuple[Trace, dict]], bandwidth_hz: float 
         g = deconvolve_first_order(tr.force_mN, tr.dt, bandwidth_hz)
         h = moving_average(np.sqrt(np.clip(g, 0.0, None)), smooth_samples)
         if errors_in_variables:
-            nv = regressor_noise_variance(tr, bandwidth_hz, smooth_samples)
+            gs = moving_average(g, smooth_samples)  # the same deconvolved force, averaged once for both uses
+            nv = regressor_noise_variance(tr, bandwidth_hz, smooth_samples, smoothed=gs)
             if math.isfinite(nv):
-                gs = moving_average(g, smooth_samples)[m]
-                u_var += float(np.sum(nv / (4.0 * np.clip(gs, 1e-3, None))))
+                u_var += float(np.sum(nv / (4.0 * np.clip(gs[m], 1e-3, None))))
         tt = tr.time_s[m] - r["release_s"]
         blocks.append(np.column_stack([tt**j for j in range(degree + 1)] + [np.cumsum(g[m]) * tr.dt]))
         cols.append(h[m])

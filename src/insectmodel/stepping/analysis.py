@@ -120,10 +120,9 @@ def stance_states(condition: str) -> frozenset[str]:
     FD, entered at ground contact (ED -> FD) and left when not-AR ends the stance (FD -> EL); the lift-off
     after it (the levator's few ms, docs/stepping.md) is not counted.
     """
-    states = transition_table(condition)["states"]
     if condition == "middle_sideways":
         return frozenset({"FD"})
-    return frozenset(s for s in states if s.startswith("R"))
+    return frozenset(s for s in transition_table(condition)["states"] if s.startswith("R"))
 
 
 def stance_fraction(transitions: pd.DataFrame, condition: str, duration_s: float, start_s: float = 0.0) -> float:
