@@ -18,6 +18,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 PNG_METADATA = {"Software": None}
+PRINT_DPI = 300  # print resolution of every thesis figure (issue 13)
 SVG_METADATA = {"Date": None, "Creator": None}
 SVG_RC = {"svg.hashsalt": "insectmodel", "svg.fonttype": "path"}
 

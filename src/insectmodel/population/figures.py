@@ -18,7 +18,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from insectmodel.fitting.points import used  # noqa: E402
-from insectmodel.plotting import save_figure  # noqa: E402
+from insectmodel.plotting import PRINT_DPI, save_figure  # noqa: E402
 from insectmodel.muscle.curves import (  # noqa: E402
     FULL_ACTIVATION_FREQUENCY_HZ,
     REST_LENGTH_MM,
@@ -35,7 +35,7 @@ from insectmodel.muscle.parameters import HillParameters  # noqa: E402
 L_PLOT = np.linspace(WORKING_RANGE_MM[0] - 0.05, WORKING_RANGE_MM[1] + 0.05, 200)
 
 
-FIGURE_DPI = 300
+FIGURE_DPI = PRINT_DPI
 
 
 def _save(fig, path) -> Path:

@@ -22,14 +22,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Ellipse, FancyArrowPatch, FancyBboxPatch, Rectangle  # noqa: E402
 
-from insectmodel.plotting import save_figure  # noqa: E402
+from insectmodel.plotting import PRINT_DPI, save_figure  # noqa: E402
 
 DARK = "0.25"
 LIGHT = "0.85"
 
 
 def _save(fig: plt.Figure, path: Path | str) -> Path:
-    return save_figure(fig, path, dpi=300)  # print resolution (issue 13; was 110 dpi); PNG + SVG twin
+    return save_figure(fig, path, dpi=PRINT_DPI)  # print resolution (issue 13; was 110 dpi); PNG + SVG twin
 
 
 def _arrow(ax, p0, p1, *, dashed=False, color="k", lw=1.3, style="-|>", rad=0.0):

@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from insectmodel.plotting import save_figure  # noqa: E402
+from insectmodel.plotting import PRINT_DPI, save_figure  # noqa: E402
 from insectmodel.simulation.configurations import CONFIGURATIONS, LABELS  # noqa: E402
 
 REC = dict(color="0.6", lw=1.2, label="recorded")
@@ -24,7 +24,7 @@ def _layout(fig, top=0.9, bottom=0.1, left=0.07, right=0.98, wspace=0.3, hspace=
     fig.subplots_adjust(left=left, right=right, bottom=bottom, top=top, wspace=wspace, hspace=hspace)
 
 
-FIGURE_DPI = 300  # thesis figures at print resolution (issue 13), labels kept inside the canvas
+FIGURE_DPI = PRINT_DPI  # thesis figures at print resolution (issue 13), labels kept inside the canvas
 DIAGNOSTIC_DPI = 100  # the per-animal overview of every trial (no thesis figure)
 
 

@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from insectmodel.plotting import save_figure  # noqa: E402
+from insectmodel.plotting import PRINT_DPI, save_figure  # noqa: E402
 from insectmodel.stepping.muscles import MUSCLE_LONG, MUSCLE_NAMES  # noqa: E402
 
 FIGURE_OF_CONDITION = {
@@ -30,7 +30,7 @@ FIG_MUSCLES = ("pro", "ret", "lev", "dep", "flx", "ext")
 
 
 # print resolution (issue 13: the Figs 2.2-2.5 were 825 x 1210 px at 110 dpi)
-FIGURE_DPI = 300
+FIGURE_DPI = PRINT_DPI
 
 
 def save_png(fig, path: str | Path, dpi: float = FIGURE_DPI):

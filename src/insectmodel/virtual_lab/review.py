@@ -15,12 +15,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from insectmodel import rawdata  # noqa: E402
-from insectmodel.plotting import save_figure  # noqa: E402
+from insectmodel.plotting import PRINT_DPI, save_figure  # noqa: E402
 
 
 
 # print resolution (issue 13: Figs 3.1, 3.2, 3.8, 3.10 and 3.13 were 825 x 572 px at 110 dpi)
-FIGURE_DPI = 300
+FIGURE_DPI = PRINT_DPI
 
 
 def _save(fig, path: Path) -> None:
