@@ -150,6 +150,7 @@ fits:
   bootstrap_seed: 20100401
   ci_level: 0.95
   c_neg_min: -20.0                   # lower bound of c_neg in the eq 3.33 fit (thesis range -1.26..-1.68)
+  passive_fit: log_linear            # eq 3.1: log-linear (ln F on L, R2 of ln F; the thesis's, errata "Passive fit: log-linear") or force
   lengthening_reference: release_f1  # eq 3.33 counter-force relative to F1 before each release, or gompertz (F_A); errata "Eq 3.33 revisited"
   # issue 13: which per-animal table chapters 4 and 5 read: thesis (parameters.tsv, the thesis's procedure) or
   # corrected (parameters_corrected.tsv: session fatigue, recoil-free k3, intervals with the corrections'

@@ -256,6 +256,7 @@ properties:
       ci_level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       c_neg_min: {type: number, exclusiveMaximum: -1}
       lengthening_reference: {type: string, enum: [release_f1, gompertz]}
+      passive_fit: {type: string, enum: [log_linear, force]}
       estimator: {type: string, enum: [thesis, corrected]}
       corrected:
         type: object

@@ -2,7 +2,7 @@
 
 Chain (the thesis's order of dependence):
 
-1. passive force, eq 3.1 -> k1, k2
+1. passive force, eq 3.1 -> k1, k2 (log-linear, the thesis's procedure; ``passive_fit``)
 2. series elasticity, eq 3.7 (mean, 'analytic') and eq 3.9 (linear) -> k3 (``k3_source`` picks the one
    that feeds the model; default ``analytic``: "For modeling an average of all calculated spring
    constants was used", section 3.3.2, and Fig 3.6 says the linear value differs from Table 4.1)
@@ -14,8 +14,9 @@ Chain (the thesis's order of dependence):
 
 Bootstrap (beyond the thesis): residual bootstrap of the whole chain, so that e.g. the uncertainty of
 Fmax propagates into curv_hyp and vmax_inf. Each replicate adds resampled residuals of the original
-fit (scaled by sqrt(n / (n - p)) for the degrees of freedom used) to the fitted values: forces for
-the passive, force-activation and force-length points, the length step for the series elasticity
+fit (scaled by sqrt(n / (n - p)) for the degrees of freedom used) to the fitted values: ln F for the
+passive points of the log-linear fit (forces for the force-space one), forces for the force-activation and
+force-length points, the length step for the series elasticity
 (residuals of eq 3.9 of the shortening releases only, resampled onto those), and relative
 contractile velocities for the quick releases (residuals of the eq 3.34 fits, pooled over levels;
 the two lengthening points, fitted exactly by two parameters, borrow this velocity scatter).
@@ -40,6 +41,7 @@ from insectmodel.fitting.curve_fits import (
     fit_force_length,
     fit_force_velocity_level,
     fit_lengthening,
+    PASSIVE_FITS,
     fit_passive,
     fit_series_elastic,
     fit_vmax_inf,
@@ -64,6 +66,7 @@ class FitSettings:
     ci_level: float = 0.95
     c_neg_min: float = -20.0
     lengthening_reference: str = "release_f1"
+    passive_fit: str = "log_linear"  # eq 3.1: log-linear (the thesis's, docs/errata.md) or force least squares
 
     def __post_init__(self):
         if self.k3_source not in K3_SOURCES:
@@ -71,6 +74,8 @@ class FitSettings:
         if self.lengthening_reference not in LENGTHENING_REFERENCES:
             raise ValueError(f"fits.lengthening_reference must be one of {', '.join(LENGTHENING_REFERENCES)}, "
                              f"got {self.lengthening_reference!r}")
+        if self.passive_fit not in PASSIVE_FITS:
+            raise ValueError(f"fits.passive_fit must be one of {', '.join(PASSIVE_FITS)}, got {self.passive_fit!r}")
 
     @classmethod
     def from_config(cls, cfg: dict) -> "FitSettings":
@@ -79,7 +84,8 @@ class FitSettings:
                    bootstrap_seed=int(cfg.get("bootstrap_seed", 0)),
                    ci_level=float(cfg.get("ci_level", 0.95)),
                    c_neg_min=float(cfg.get("c_neg_min", -20.0)),
-                   lengthening_reference=str(cfg.get("lengthening_reference", "release_f1")))
+                   lengthening_reference=str(cfg.get("lengthening_reference", "release_f1")),
+                   passive_fit=str(cfg.get("passive_fit", "log_linear")))
 
 
 @dataclass
@@ -134,13 +140,13 @@ def _level_name(act: float) -> str:
 
 
 def fit_chain(d: Design, k3_source: str = "analytic", use_cvxpy: bool = True, c_neg_min: float = -20.0,
-              lengthening_reference: str = "release_f1") -> ChainFit:
+              lengthening_reference: str = "release_f1", passive_fit: str = "log_linear") -> ChainFit:
     """Every fit of one animal in the thesis's order; failed fits leave their parameters NaN."""
     res: dict[str, FitResult] = {}
     P = {k: math.nan for k in PARAMETER_NAMES}
     P["c_pos"] = C_POS
 
-    res["passive"] = _run("passive", fit_passive, d.passive_L, d.passive_F)
+    res["passive"] = _run("passive", fit_passive, d.passive_L, d.passive_F, passive_fit)
     if res["passive"].ok:
         P.update(res["passive"].params)
 
@@ -263,7 +269,14 @@ def bootstrap_chain(d: Design, chain: ChainFit, settings: FitSettings, animal: s
         return res.extra["fitted"] if res.ok else y
 
     pas_hat = fitted_or(d.passive_F, R["passive"])
-    pas_r = _scaled_residuals(d.passive_F, pas_hat, 2) if R["passive"].ok else np.zeros(1)
+    # log-linear eq 3.1 fit: relative residuals (of ln F), resampled multiplicatively; force fit: additive
+    pas_log = R["passive"].ok and R["passive"].extra.get("method") == "log_linear"
+    if not R["passive"].ok:
+        pas_r = np.zeros(1)
+    elif pas_log:
+        pas_r = _scaled_residuals(np.log(d.passive_F), np.log(pas_hat), 2)
+    else:
+        pas_r = _scaled_residuals(d.passive_F, pas_hat, 2)
     fa_hat = fitted_or(d.fa_F, R["force_activation"])
     fa_r = _scaled_residuals(d.fa_F, fa_hat, 3) if R["force_activation"].ok else np.zeros(1)
     fl_res = R["force_length"]
@@ -308,14 +321,15 @@ def bootstrap_chain(d: Design, chain: ChainFit, settings: FitSettings, animal: s
     for _ in range(B):
         db = replace(
             d,
-            passive_F=pas_hat + draw(pas_r, pas_hat.size),
+            passive_F=(pas_hat * np.exp(draw(pas_r, pas_hat.size)) if pas_log
+                       else pas_hat + draw(pas_r, pas_hat.size)),
             fa_F=fa_hat + draw(fa_r, fa_hat.size),
             fl_F=fl_hat + draw(fl_r, fl_hat.size),
             qr_step=_with(se_hat, se_idx, se_hat[se_idx] + draw(se_r, se_idx.size)),
             qr_v=v_hat * (1.0 + draw(v_rel, v_hat.size)),
         )
         cb = fit_chain(db, settings.k3_source, use_cvxpy=False, c_neg_min=settings.c_neg_min,
-                       lengthening_reference=settings.lengthening_reference)
+                       lengthening_reference=settings.lengthening_reference, passive_fit=settings.passive_fit)
         rows.append([cb.params[k] for k in PARAMETER_NAMES])
     return pd.DataFrame(rows, columns=list(PARAMETER_NAMES))
 
@@ -345,7 +359,7 @@ def fit_animal(points: pd.DataFrame, animal: str, settings: FitSettings | None =
     settings = settings or FitSettings()
     d = Design.from_points(points) if design is None else design
     chain = fit_chain(d, settings.k3_source, c_neg_min=settings.c_neg_min,
-                      lengthening_reference=settings.lengthening_reference)
+                      lengthening_reference=settings.lengthening_reference, passive_fit=settings.passive_fit)
     boot = bootstrap_chain if bootstrap is None else bootstrap
     reps = boot(d, chain, settings, animal) if settings.bootstrap_replicates > 0 else None
     alpha = (1.0 - settings.ci_level) / 2.0

@@ -336,7 +336,7 @@ def corrected_bootstrap(points: pd.DataFrame, c: Corrections, cs: CorrectionSett
             shift = spread * rng.standard_normal(spread.size) if spread is not None else None
             db = corrected_design(points, c, phi, k3 if math.isfinite(k3) else None, shift)
             cb = fit_chain(db, settings.k3_source, use_cvxpy=False, c_neg_min=settings.c_neg_min,
-                           lengthening_reference=settings.lengthening_reference)
+                           lengthening_reference=settings.lengthening_reference, passive_fit=settings.passive_fit)
             rows.append([cb.params[k] for k in PARAMETER_NAMES])
         sys_dev = np.array(rows, float) - point
         return pd.DataFrame(noise.to_numpy(float) + sys_dev, columns=list(PARAMETER_NAMES))

@@ -79,13 +79,21 @@ def _run(curve: str, fn, *args, **kwargs) -> FitResult:
 # eq 3.1 passive force
 
 
-def fit_passive(length_mm, force_mN) -> FitResult:
-    """Eq 3.1 F = k1 exp(k2 L): least squares in force, started from the log-linear fit.
+PASSIVE_FITS = ("log_linear", "force")
 
-    Parametrised as (ln k1, k2), which keeps k1 > 0 without a bound and makes the problem well
-    scaled (k1 is of order 1e-3 mN and strongly correlated with k2), so Levenberg-Marquardt converges
-    in a few iterations to tight tolerances; the minimiser is that of the least squares in force.
+
+def fit_passive(length_mm, force_mN, method: str = "log_linear") -> FitResult:
+    """Eq 3.1 F = k1 exp(k2 L) through the passive steady-state points.
+
+    ``method="log_linear"`` (the thesis's procedure, docs/errata.md "Passive fit: log-linear"): linear least
+    squares of ln F on L (an exponential trendline), R^2 of ln F; the residuals are relative (the bootstrap
+    resamples them multiplicatively).  ``method="force"``: least squares in force, started from the log-linear
+    fit and parametrised as (ln k1, k2), which keeps k1 > 0 without a bound and makes the problem well scaled
+    (k1 is of order 1e-3 mN and strongly correlated with k2), so Levenberg-Marquardt converges in a few
+    iterations to tight tolerances; R^2 of the forces.
     """
+    if method not in PASSIVE_FITS:
+        raise ValueError(f"passive fit method must be one of {', '.join(PASSIVE_FITS)}, got {method!r}")
     L, F = _finite(length_mm, force_mN)
     n = L.size
     if n < 3:
@@ -93,6 +101,19 @@ def fit_passive(length_mm, force_mN) -> FitResult:
     if np.unique(np.round(L, 6)).size < 2:
         raise FitFailed("passive points all at one length")
     pos = F > 0
+    if method == "log_linear":
+        if not pos.all():
+            bad = ", ".join(f"{f:.4g} mN at {x:.3f} mm" for x, f in zip(L[~pos], F[~pos]))
+            raise FitFailed(f"the log-linear passive fit needs forces > 0; got {bad}")
+        y = np.log(F)
+        k2, lnk1 = np.polyfit(L, y, 1)
+        k1_mN, k2 = math.exp(lnk1), float(k2)
+        if not (math.isfinite(k1_mN) and k1_mN > 0 and k2 > 0):
+            raise FitFailed(f"log-linear fit gave no positive k1, k2 (k1={k1_mN * _UN_PER_MN:g} uN, k2={k2:g})")
+        F_hat = k1_mN * np.exp(k2 * L)
+        return FitResult("passive", n_points=n, r2=r_squared(y, np.log(F_hat)),
+                         params={"k1": k1_mN * _UN_PER_MN, "k2": k2},
+                         extra={"fitted": F_hat, "x": L, "y": F, "method": method})
     if pos.sum() >= 2:
         k2_0, lnk1_0 = np.polyfit(L[pos], np.log(F[pos]), 1)
     else:
@@ -113,7 +134,7 @@ def fit_passive(length_mm, force_mN) -> FitResult:
     F_hat = k1_mN * np.exp(k2 * L)
     return FitResult("passive", n_points=n, r2=r_squared(F, F_hat),
                      params={"k1": k1_mN * _UN_PER_MN, "k2": float(k2)},
-                     extra={"fitted": F_hat, "x": L, "y": F})
+                     extra={"fitted": F_hat, "x": L, "y": F, "method": method})
 
 
 # ---------------------------------------------------------------------------------------------
@@ -441,6 +462,7 @@ __all__ = [
     "FitResult",
     "r_squared",
     "fit_passive",
+    "PASSIVE_FITS",
     "fit_series_elastic",
     "series_elastic_m",
     "slope_through_origin_nonneg",
