@@ -7,7 +7,7 @@
 
 generator:
   name: insectmodel.virtual_lab
-  version: "1.3.0"
+  version: "1.4.0"
 
 # --- per-animal draws (uniform ranges), seeded per animal ------------------------------
 draws:
@@ -35,7 +35,12 @@ muscle:
   # Ornstein-Uhlenbeck. Generator 1.3 (issue 13): additive 0.12 mN, no relative part (1.2.1: rel_sd 0.13 alone,
   # calibrated to the passive R2 only, gave 218-fold k1); calibrated against all the thesis's passive numbers at
   # once (python -m insectmodel.virtual_lab.passive_calibration), see docs/virtual-lab.md
-  passive_fluctuation: {rel_sd: 0.0, abs_sd_mN: 0.12, correlation_time_s: 30.0}
+  passive_fluctuation: {rel_sd: 0.155, abs_sd_mN: 0.0, correlation_time_s: 30.0}
+  # the true passive curves (generator 1.4, issue 13): Table 4.1's k1, k2 are four-point estimates, so the lab's
+  # muscles are the printed curves with the read-out scatter removed (insectmodel.virtual_lab.passive_population);
+  # readout_sd_ln = sd of ln F of one read-out, the value of passive_calibration.choose_readout_sd() (the share of
+  # draws meeting the thesis's R2 and k1 fold at once is largest there); model: printed = as printed (<= 1.3)
+  passive_population: {model: deconvolved, readout_sd_ln: 0.18}
 
 # --- simulated Aurora 300B lever and data acquisition -----------------------------------
 lever:

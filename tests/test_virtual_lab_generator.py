@@ -129,9 +129,10 @@ def test_passive_fluctuation_has_its_size_and_correlation_time():
     from insectmodel.virtual_lab.generate import passive_fluctuation
 
     pf = SETTINGS["muscle"]["passive_fluctuation"]
-    # generator 1.3: the additive part (mN) carries the fluctuation, the relative part is off (docs/virtual-lab.md)
-    sd, tau = float(pf["abs_sd_mN"]), float(pf["correlation_time_s"])
-    assert 0.0 < sd <= 0.3 and float(pf["rel_sd"]) == 0.0
+    # generator 1.4: the relative part carries the fluctuation (the read-outs' scatter in ln F), the additive part is
+    # off (docs/virtual-lab.md, "Passive, generator 1.4")
+    sd, tau = float(pf["rel_sd"]), float(pf["correlation_time_s"])
+    assert 0.0 < sd <= 0.3 and float(pf["abs_sd_mN"]) == 0.0
     t = np.arange(0.0, 3.0 * tau, 0.5)
     rng = np.random.default_rng(5)
     e = np.array([passive_fluctuation(t, sd, tau, rng) for _ in range(4000)])

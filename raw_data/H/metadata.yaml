@@ -8,7 +8,7 @@ rest_length_mm: 1.41
 source:
   kind: synthetic
   generator: insectmodel.virtual_lab
-  version: 1.3.0
+  version: 1.4.0
   seed: 108
 notes: Synthetic recording of the thesis's session (section 3.2.4) made by the virtual
   lab; with sensor noise and drift.

@@ -44,7 +44,9 @@ EVIDENCE: dict[str, str] = {
     "tuning": "tuning target: the model's parameters were tuned until it matched",
     "input-recovery": "input recovery: the virtual lab's animals were generated from Table 4.1, so agreement shows "
                       "that the thesis's procedures return their own inputs (a check of the method, not of the "
-                      "thesis's muscles)",
+                      "thesis's muscles); the passive k1, k2 were generated from Table 4.1's curves with the "
+                      "read-out scatter removed, their spread (the k1 fold) sized with the passive R^2 as a "
+                      "calibration target (generator 1.4, docs/virtual-lab.md)",
     "derivation": "derivation: an arithmetic consequence of other printed numbers (checks the reading of the text)",
 }
 EVIDENCE_OF: dict[str, str] = {

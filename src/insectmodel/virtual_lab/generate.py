@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import datetime as _dt
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
@@ -92,12 +92,34 @@ def fluctuating_passive_force(t: np.ndarray, force_mN: np.ndarray, pf: Mapping[s
     return f + passive_fluctuation(t, float(pf.get("abs_sd_mN", 0.0)), tau, rng)
 
 
+def true_table_4_1_parameters(animal_id: str, settings: Mapping[str, Any]) -> HillParameters:
+    """The generating muscle of a Table 4.1 animal: the printed row, with the passive curve (k1, k2) of
+    ``muscle.passive_population`` (generator 1.4, issue 13): ``model: deconvolved`` = the printed curves with the
+    read-out scatter ``readout_sd_ln`` removed (:mod:`insectmodel.virtual_lab.passive_population`; the printed
+    k1, k2 are four-point estimates); ``model: printed`` (or no entry) = as printed (generator <= 1.3)."""
+    hill = HillParameters.from_table_4_1(animal_id)
+    pp = (settings.get("muscle") or {}).get("passive_population") or {"model": "printed"}
+    model = pp.get("model", "printed")
+    if model == "printed":
+        return hill
+    if model != "deconvolved":
+        raise ValueError(f"virtual lab settings muscle.passive_population.model must be printed or deconvolved, "
+                         f"got {model!r}")
+    from insectmodel.muscle import REST_LENGTH_MM
+
+    from .passive_population import table_4_1_true_passive
+
+    lengths = REST_LENGTH_MM + np.asarray(settings["session"]["force_length_offsets_mm"], float)
+    true, _ = table_4_1_true_passive(lengths, float(pp["readout_sd_ln"]))
+    return replace(hill, k1=float(true.loc[animal_id, "k1"]), k2=float(true.loc[animal_id, "k2"]))
+
+
 def make_animal(animal_id: str, seed: int, settings: Mapping[str, Any] | None = None,
                 hill: HillParameters | None = None, overrides: Mapping[str, Any] | None = None) -> VirtualAnimal:
     """The virtual animal of ``animal_id``: Hill parameters (Table 4.1 row unless given) + seeded draws."""
     settings = settings or load_settings()
     if hill is None:
-        hill = HillParameters.from_table_4_1(animal_id)
+        hill = true_table_4_1_parameters(animal_id, settings)
     draws, _ = seed_streams(seed)
     return draw_animal(animal_id, hill, np.random.default_rng(draws), settings, overrides)
 

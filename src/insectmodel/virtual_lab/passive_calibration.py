@@ -253,7 +253,7 @@ def readout_error_study(sds: Mapping[str, list[float]] | None = None, draws: int
                         if kind == "log":
                             k, r2 = _r2_log_linear(L, G[i])
                         else:
-                            res = fit_passive(L, G[i])
+                            res = fit_passive(L, G[i], method="force")
                             if not res.ok:
                                 continue
                             k, r2 = res.params["k1"] * 1e-3, res.r2
@@ -316,7 +316,7 @@ def systematic_study(settings: Mapping[str, Any] | None = None) -> pd.DataFrame:
         ks, r2s, r2l = [], [], []
         for k1, k2 in zip(K1, K2):
             F = fn(k1, k2)
-            res = fit_passive(L, F)
+            res = fit_passive(L, F, method="force")
             ks.append(res.params["k1"])
             r2s.append(res.r2)
             r2l.append(_r2_log_linear(L, F)[1])
@@ -342,7 +342,7 @@ def table_4_1_pivot(settings: Mapping[str, Any] | None = None) -> dict[str, floa
 
 def extracted_fits(results: str | Path = "results") -> pd.DataFrame:
     """The passive fits of the extracted read-outs in ``results/extraction/<animal>/points.tsv``: the force-space
-    fit's k1 and R^2 (as the fits stage) beside the log-linear regression's k1 and R^2 in ln F."""
+    fit's k1 and R^2 (the fits stage's up to generator 1.3) beside the log-linear regression's k1 and R^2 in ln F."""
     rows = []
     for f in sorted(Path(results, "extraction").glob("*/points.tsv")):
         p = pd.read_csv(f, sep="\t")
@@ -350,10 +350,82 @@ def extracted_fits(results: str | Path = "results") -> pd.DataFrame:
         L, F = p["length_mm"].to_numpy(float), p["force_mN"].to_numpy(float)
         if L.size < 3 or not (F > 0).all():
             continue
-        res = fit_passive(L, F)
+        res = fit_passive(L, F, method="force")
         k1_log, r2_log = _r2_log_linear(L, F)
         rows.append({"animal": f.parent.name, "k1": res.params.get("k1", math.nan), "r2": res.r2,
                      "k1_log_linear": k1_log * 1e3, "r2_log_linear": r2_log})
+    return pd.DataFrame(rows)
+
+
+def deconvolved_population_study(sigmas=(0.12, 0.14, 0.16, 0.17, 0.18, 0.19, 0.2, 0.22, 0.24), draws: int = 1000,
+                                  seed: int = 20261219, settings: Mapping[str, Any] | None = None) -> pd.DataFrame:
+    """The read-out scatter sigma (sd of ln F of one read-out) of a preparation whose true passive curves are
+    Table 4.1's with that scatter removed (:func:`passive_population.table_4_1_true_passive`), judged against
+    all of the thesis's passive numbers at once: per sigma, ``draws`` sets of ten muscles read out at the four
+    lengths with independent log-normal errors and fitted log-linearly (the fits stage's ``fit_passive``);
+    medians of the k1 fold, the k2 fold, the mean and sd of the ten R^2, and the fractions within issue 13's
+    criteria (k1 fold within 2 x of the thesis's, mean R^2 within the thesis's sd of its mean, and both).
+    No simulation, nothing of the project's recordings; the rule that picks sigma is :func:`choose_readout_sd`."""
+    from .passive_population import table_4_1_true_passive
+
+    th = thesis_passive()
+    L = readout_lengths_mm(settings)
+    rng = np.random.default_rng(seed)
+    rows = []
+    for sig in sigmas:
+        tp, dec = table_4_1_true_passive(L, float(sig))
+        k1 = tp["k1"].to_numpy(float) * 1e-3
+        k2 = tp["k2"].to_numpy(float)
+        folds, k2f, means, sds_r2 = (np.empty(draws) for _ in range(4))
+        for j in range(draws):
+            F = k1[:, None] * np.exp(k2[:, None] * L[None, :] + sig * rng.standard_normal((k1.size, L.size)))
+            fits = [fit_passive(L, F[i]) for i in range(k1.size)]
+            ks = np.array([f.params["k1"] for f in fits])
+            kk = np.array([f.params["k2"] for f in fits])
+            r2 = np.array([f.r2 for f in fits])
+            folds[j], k2f[j], means[j], sds_r2[j] = ks.max() / ks.min(), kk.max() / kk.min(), r2.mean(), r2.std(ddof=1)
+        fold_ok = (folds >= th["k1_fold"] / 2) & (folds <= th["k1_fold"] * 2)
+        r2_ok = np.abs(means - th["r2_mean"]) <= th["r2_sd"]
+        rows.append({"readout_sd_ln": float(sig), "level_factor": dec.level_factor, "k2_factor": dec.k2_factor,
+                     "true_k1_fold": float(k1.max() / k1.min()), "k1_fold": float(np.median(folds)),
+                     "k2_fold": float(np.median(k2f)), "r2_mean": float(np.median(means)),
+                     "r2_sd": float(np.median(sds_r2)), "k1_fold_ok": float(fold_ok.mean()),
+                     "r2_ok": float(r2_ok.mean()), "both": float((fold_ok & r2_ok).mean())})
+    return pd.DataFrame(rows)
+
+
+def choose_readout_sd(study: pd.DataFrame | None = None) -> float:
+    """The rule (fixed before the committed seeds were recorded with it): the read-out scatter of
+    :func:`deconvolved_population_study`'s grid with the largest share of draws meeting both passive criteria."""
+    study = deconvolved_population_study() if study is None else study
+    return float(study.loc[study["both"].idxmax(), "readout_sd_ln"])
+
+
+def readout_scatter(rel_sds=(0.15, 0.16, 0.17, 0.18), realisations: int = 20, config: str = "config/config.yaml",
+                    cache: str | None = None) -> pd.DataFrame:
+    """The lab's read-out scatter (sd of ln F of one read-out about the noise-free read-out) for candidate sizes
+    of the relative passive-tension fluctuation, the force sensor as configured (drift included): the ten
+    animals' passive trials recorded noise-free (quiet sensors, no fluctuation; committed seeds) and with each
+    candidate under the seeds of realisations 1..``realisations`` (never the committed ones), read out with the
+    extraction stage's procedure; the sd pools every read-out of every animal and realisation.  The size whose
+    scatter is ``muscle.passive_population.readout_sd_ln`` is the one the preparation uses."""
+    base_sensors = load_settings()["sensors"]
+    variants = {"clean": _merge(_v(4.0, 0.0, 0.0, 0.0), {"sensors": _QUIET})}
+    for r in rel_sds:
+        variants[f"rel_{r:g}"] = _v(4.0, float(base_sensors["force_drift_mN_per_sqrt_s"]), float(r), 0.0)
+    fits, _ = run({"clean": variants["clean"]}, 0, config, cache)
+    clean = fits.set_index("animal")
+    rows = []
+    for name, over in variants.items():
+        if name == "clean":
+            continue
+        f, _ = run({name: over}, realisations, config, cache)
+        f = f[f.realisation > 0]
+        cols = [c for c in f.columns if c.startswith("F") and c[1:].isdigit()]
+        d = np.concatenate([np.log(f[c].to_numpy(float) / clean.loc[f["animal"], c].to_numpy(float)) for c in cols])
+        d = d[np.isfinite(d)]
+        rows.append({"rel_sd": float(over["muscle"]["passive_fluctuation"]["rel_sd"]), "n_readouts": int(d.size),
+                     "readout_sd_ln": float(np.std(d, ddof=1)), "mean_ln": float(np.mean(d))})
     return pd.DataFrame(rows)
 
 
@@ -372,6 +444,10 @@ def main(argv=None) -> int:
         print("pivot lengths (mm):", {k: round(v, 3) for k, v in table_4_1_pivot().items()})
         print(systematic_study().round(4).to_string(index=False))
         print(readout_error_study(draws=a.draws).round(3).to_string(index=False))
+        dps = deconvolved_population_study()
+        print("true curves = Table 4.1 with the read-out scatter removed (log-linear fits, 1000 draws per sigma):")
+        print(dps.round(3).to_string(index=False))
+        print("chosen read-out scatter (sd of ln F):", choose_readout_sd(dps))
         ex = extracted_fits()
         if len(ex):
             print("extracted read-outs (results/extraction):")

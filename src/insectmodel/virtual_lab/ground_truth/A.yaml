@@ -1,14 +1,14 @@
 animal_id: A
 generator:
   name: insectmodel.virtual_lab
-  version: 1.3.0
+  version: 1.4.0
   seed: 101
 input:
   animal_id: A
   rest_length_mm: 1.41
   hill:
-    k1: 1.76
-    k2: 4.73
+    k1: 1.6381016556716907
+    k2: 4.796768392194337
     k3: 12.1
     Fmax: 189.0
     A: 10.8

@@ -1,14 +1,14 @@
 animal_id: B
 generator:
   name: insectmodel.virtual_lab
-  version: 1.3.0
+  version: 1.4.0
   seed: 102
 input:
   animal_id: B
   rest_length_mm: 1.41
   hill:
-    k1: 4.87
-    k2: 4.11
+    k1: 2.282943242979801
+    k2: 4.6637848999647895
     k3: 11.6
     Fmax: 197.0
     A: 6.6

@@ -1,14 +1,14 @@
 animal_id: C
 generator:
   name: insectmodel.virtual_lab
-  version: 1.3.0
+  version: 1.4.0
   seed: 103
 input:
   animal_id: C
   rest_length_mm: 1.41
   hill:
-    k1: 0.78
-    k2: 5.48
+    k1: 1.5933394327069068
+    k2: 4.957635519891369
     k3: 13.6
     Fmax: 139.0
     A: 6.3

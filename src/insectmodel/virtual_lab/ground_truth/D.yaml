@@ -1,14 +1,14 @@
 animal_id: D
 generator:
   name: insectmodel.virtual_lab
-  version: 1.3.0
+  version: 1.4.0
   seed: 104
 input:
   animal_id: D
   rest_length_mm: 1.41
   hill:
-    k1: 5.29
-    k2: 4.18
+    k1: 2.62474895231351
+    k2: 4.678799165216513
     k3: 14.2
     Fmax: 116.0
     A: 10.3

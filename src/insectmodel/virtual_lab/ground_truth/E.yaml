@@ -1,14 +1,14 @@
 animal_id: E
 generator:
   name: insectmodel.virtual_lab
-  version: 1.3.0
+  version: 1.4.0
   seed: 105
 input:
   animal_id: E
   rest_length_mm: 1.41
   hill:
-    k1: 3.13
-    k2: 4.38
+    k1: 1.9777514935505844
+    k2: 4.721697065935722
     k3: 12.1
     Fmax: 189.0
     A: 8.1

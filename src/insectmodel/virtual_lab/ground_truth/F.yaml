@@ -1,14 +1,14 @@
 animal_id: F
 generator:
   name: insectmodel.virtual_lab
-  version: 1.3.0
+  version: 1.4.0
   seed: 106
 input:
   animal_id: F
   rest_length_mm: 1.41
   hill:
-    k1: 4.65
-    k2: 4.36
+    k1: 2.7669931072464453
+    k2: 4.717407275863801
     k3: 12.7
     Fmax: 121.0
     A: 11.0

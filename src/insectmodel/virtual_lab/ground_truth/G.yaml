@@ -1,14 +1,14 @@
 animal_id: G
 generator:
   name: insectmodel.virtual_lab
-  version: 1.3.0
+  version: 1.4.0
   seed: 107
 input:
   animal_id: G
   rest_length_mm: 1.41
   hill:
-    k1: 1.24
-    k2: 5.1
+    k1: 1.6917720725806102
+    k2: 4.876129508524873
     k3: 12.7
     Fmax: 196.0
     A: 11.4

@@ -1,14 +1,14 @@
 animal_id: H
 generator:
   name: insectmodel.virtual_lab
-  version: 1.3.0
+  version: 1.4.0
   seed: 108
 input:
   animal_id: H
   rest_length_mm: 1.41
   hill:
-    k1: 0.53
-    k2: 5.99
+    k1: 1.8157655817977516
+    k2: 5.067025166725351
     k3: 31.2
     Fmax: 132.0
     A: 8.1

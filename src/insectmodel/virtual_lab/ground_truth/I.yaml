@@ -1,14 +1,14 @@
 animal_id: I
 generator:
   name: insectmodel.virtual_lab
-  version: 1.3.0
+  version: 1.4.0
   seed: 109
 input:
   animal_id: I
   rest_length_mm: 1.41
   hill:
-    k1: 4.29
-    k2: 4.09
+    k1: 2.0001166916845485
+    k2: 4.659495109892869
     k3: 9.5
     Fmax: 170.0
     A: 8.9

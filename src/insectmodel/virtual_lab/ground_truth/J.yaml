@@ -1,14 +1,14 @@
 animal_id: J
 generator:
   name: insectmodel.virtual_lab
-  version: 1.3.0
+  version: 1.4.0
   seed: 110
 input:
   animal_id: J
   rest_length_mm: 1.41
   hill:
-    k1: 0.41
-    k2: 5.73
+    k1: 1.1315118195833176
+    k2: 5.01125789579038
     k3: 8.2
     Fmax: 54.0
     A: 6.6
