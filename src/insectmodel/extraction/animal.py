@@ -223,6 +223,15 @@ def extract_animal(folder: Path | str, settings: ExtractionSettings | None = Non
                 res = analyse_release(tr, res["release_s"], q, settle_dt_s=ref_dt)
                 notes.append(f"{why}: length read and slope started at the 1/4-force 80 Hz release's "
                              f"discontinuity time ({ref_dt * 1e3:.1f} ms, section 3.2.4)")
+        if lengthening and not timing_rule and ref_dt is not None and res["settle_dt_s"] < ref_dt:
+            # the slow phase of a lengthening release cannot start before the rapid step and its oscillation have
+            # ended; where the detection fires earlier than the 1/4-force 80 Hz release's discontinuity (the
+            # clearest one of the session, the thesis's timing reference), the oscillation is below the noise:
+            # the slope is started at the reference time (section 3.2.4)
+            early = res["settle_dt_s"]
+            res = analyse_release(tr, res["release_s"], q, settle_dt_s=ref_dt)
+            notes.append(f"slow phase detected {early * 1e3:.1f} ms after the release, before the 1/4-force 80 Hz "
+                         f"release's discontinuity: started at {ref_dt * 1e3:.1f} ms (section 3.2.4)")
         if res["slope_ratio"] < q.min_slope_ratio and not timing_rule:
             if lengthening:
                 used = 0
