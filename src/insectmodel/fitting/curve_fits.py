@@ -82,6 +82,15 @@ def _run(curve: str, fn, *args, **kwargs) -> FitResult:
 PASSIVE_FITS = ("log_linear", "force")
 
 
+def log_linear_passive(length_mm, force_mN) -> tuple[float, float, float]:
+    """ln F = ln k1 + k2 L by linear least squares (an exponential trendline): (k1 mN, k2 1/mm, R^2 of ln F).
+    Forces must be > 0; no check of the signs of k1, k2 (:func:`fit_passive` adds them)."""
+    L = np.asarray(length_mm, float)
+    y = np.log(np.asarray(force_mN, float))
+    k2, lnk1 = np.polyfit(L, y, 1)
+    return math.exp(lnk1), float(k2), r_squared(y, lnk1 + k2 * L)
+
+
 def fit_passive(length_mm, force_mN, method: str = "log_linear") -> FitResult:
     """Eq 3.1 F = k1 exp(k2 L) through the passive steady-state points.
 
@@ -105,13 +114,11 @@ def fit_passive(length_mm, force_mN, method: str = "log_linear") -> FitResult:
         if not pos.all():
             bad = ", ".join(f"{f:.4g} mN at {x:.3f} mm" for x, f in zip(L[~pos], F[~pos]))
             raise FitFailed(f"the log-linear passive fit needs forces > 0; got {bad}")
-        y = np.log(F)
-        k2, lnk1 = np.polyfit(L, y, 1)
-        k1_mN, k2 = math.exp(lnk1), float(k2)
+        k1_mN, k2, r2 = log_linear_passive(L, F)
         if not (math.isfinite(k1_mN) and k1_mN > 0 and k2 > 0):
             raise FitFailed(f"log-linear fit gave no positive k1, k2 (k1={k1_mN * _UN_PER_MN:g} uN, k2={k2:g})")
         F_hat = k1_mN * np.exp(k2 * L)
-        return FitResult("passive", n_points=n, r2=r_squared(y, np.log(F_hat)),
+        return FitResult("passive", n_points=n, r2=r2,
                          params={"k1": k1_mN * _UN_PER_MN, "k2": k2},
                          extra={"fitted": F_hat, "x": L, "y": F, "method": method})
     if pos.sum() >= 2:
@@ -463,6 +470,7 @@ __all__ = [
     "r_squared",
     "fit_passive",
     "PASSIVE_FITS",
+    "log_linear_passive",
     "fit_series_elastic",
     "series_elastic_m",
     "slope_through_origin_nonneg",

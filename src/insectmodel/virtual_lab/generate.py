@@ -105,12 +105,9 @@ def true_table_4_1_parameters(animal_id: str, settings: Mapping[str, Any]) -> Hi
     if model != "deconvolved":
         raise ValueError(f"virtual lab settings muscle.passive_population.model must be printed or deconvolved, "
                          f"got {model!r}")
-    from insectmodel.muscle import REST_LENGTH_MM
+    from .passive_population import readout_lengths_mm, table_4_1_true_passive
 
-    from .passive_population import table_4_1_true_passive
-
-    lengths = REST_LENGTH_MM + np.asarray(settings["session"]["force_length_offsets_mm"], float)
-    true, _ = table_4_1_true_passive(lengths, float(pp["readout_sd_ln"]))
+    true, _ = table_4_1_true_passive(readout_lengths_mm(settings), float(pp["readout_sd_ln"]))
     return replace(hill, k1=float(true.loc[animal_id, "k1"]), k2=float(true.loc[animal_id, "k2"]))
 
 

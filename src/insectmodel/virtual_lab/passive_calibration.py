@@ -32,12 +32,13 @@ import yaml
 from insectmodel import rawdata
 from insectmodel.extraction.settings import ExtractionSettings
 from insectmodel.extraction.steps import ExtractionError, passive_readouts
-from insectmodel.fitting.curve_fits import fit_passive
+from insectmodel.fitting.curve_fits import fit_passive, log_linear_passive
 from insectmodel.reference import item, table_4_1
 
 from .generate import fluctuating_passive_force, make_animal, seed_streams, simulate_passive
 from .lever import LeverSettings
 from .muscle import VirtualMuscle
+from .passive_population import readout_lengths_mm
 from .patterns import all_patterns
 from .protocols import build_session
 from .sensors import SensorSettings, record
@@ -195,22 +196,6 @@ def run(variants: Mapping[str, Mapping[str, Any]], realisations: int = 10, confi
 # what the thesis's passive numbers allow, whatever the preparation (issue 13, generator 1.3.0 open item)
 
 
-def readout_lengths_mm(settings: Mapping[str, Any] | None = None) -> np.ndarray:
-    """The four passive read-out lengths (mm): rest length + the passive protocol's offsets."""
-    from insectmodel.muscle import REST_LENGTH_MM
-
-    st = settings or load_settings()
-    return REST_LENGTH_MM + np.asarray(st["session"]["force_length_offsets_mm"], float)
-
-
-def _r2_log_linear(L, F):
-    """ln F = ln k1 + k2 L by linear least squares (an 'exponential trendline'): (k1 mN, R^2 in ln F)."""
-    y = np.log(F)
-    k2, c = np.polyfit(L, y, 1)
-    y_hat = c + k2 * L
-    return math.exp(c), 1.0 - float(np.sum((y - y_hat) ** 2)) / float(np.sum((y - y.mean()) ** 2))
-
-
 def readout_error_study(sds: Mapping[str, list[float]] | None = None, draws: int = 200, seed: int = 20261218,
                         settings: Mapping[str, Any] | None = None, half_spread: bool = False) -> pd.DataFrame:
     """Independent read-out errors at the four read-outs of ten muscles, without any simulation.
@@ -251,7 +236,7 @@ def readout_error_study(sds: Mapping[str, list[float]] | None = None, draws: int
                     ks, r2s = [], []
                     for i in range(G.shape[0]):
                         if kind == "log":
-                            k, r2 = _r2_log_linear(L, G[i])
+                            k, _, r2 = log_linear_passive(L, G[i])
                         else:
                             res = fit_passive(L, G[i], method="force")
                             if not res.ok:
@@ -319,7 +304,7 @@ def systematic_study(settings: Mapping[str, Any] | None = None) -> pd.DataFrame:
             res = fit_passive(L, F, method="force")
             ks.append(res.params["k1"])
             r2s.append(res.r2)
-            r2l.append(_r2_log_linear(L, F)[1])
+            r2l.append(log_linear_passive(L, F)[2])
         ks = np.asarray(ks)
         rows.append({"candidate": name, "r2_mean": float(np.mean(r2s)), "r2_sd": float(np.std(r2s, ddof=1)),
                      "r2_log_mean": float(np.mean(r2l)), "k1_fold": float(ks.max() / ks.min())})
@@ -351,7 +336,7 @@ def extracted_fits(results: str | Path = "results") -> pd.DataFrame:
         if L.size < 3 or not (F > 0).all():
             continue
         res = fit_passive(L, F, method="force")
-        k1_log, r2_log = _r2_log_linear(L, F)
+        k1_log, _, r2_log = log_linear_passive(L, F)
         rows.append({"animal": f.parent.name, "k1": res.params.get("k1", math.nan), "r2": res.r2,
                      "k1_log_linear": k1_log * 1e3, "r2_log_linear": r2_log})
     return pd.DataFrame(rows)
@@ -413,14 +398,13 @@ def readout_scatter(rel_sds=(0.15, 0.16, 0.17, 0.18), realisations: int = 20, co
     variants = {"clean": _merge(_v(4.0, 0.0, 0.0, 0.0), {"sensors": _QUIET})}
     for r in rel_sds:
         variants[f"rel_{r:g}"] = _v(4.0, float(base_sensors["force_drift_mN_per_sqrt_s"]), float(r), 0.0)
-    fits, _ = run({"clean": variants["clean"]}, 0, config, cache)
-    clean = fits.set_index("animal")
+    fits, _ = run(variants, realisations, config, cache)  # the noise-free traces are simulated once
+    clean = fits[(fits.variant == "clean") & (fits.realisation == 0)].set_index("animal")
     rows = []
     for name, over in variants.items():
         if name == "clean":
             continue
-        f, _ = run({name: over}, realisations, config, cache)
-        f = f[f.realisation > 0]
+        f = fits[(fits.variant == name) & (fits.realisation > 0)]
         cols = [c for c in f.columns if c.startswith("F") and c[1:].isdigit()]
         d = np.concatenate([np.log(f[c].to_numpy(float) / clean.loc[f["animal"], c].to_numpy(float)) for c in cols])
         d = d[np.isfinite(d)]

@@ -91,6 +91,17 @@ def deconvolve(k1_uN, k2_per_mm, lengths_mm, readout_sd_ln: float) -> tuple[pd.D
     return out, d
 
 
+def readout_lengths_mm(settings=None) -> np.ndarray:
+    """The four passive read-out lengths (mm): rest length + the passive protocol's offsets
+    (``session.force_length_offsets_mm`` of the virtual lab's settings; ``None`` = config/virtual_lab.yaml)."""
+    from insectmodel.muscle import REST_LENGTH_MM
+
+    from .settings import load_settings
+
+    st = settings or load_settings()
+    return REST_LENGTH_MM + np.asarray(st["session"]["force_length_offsets_mm"], float)
+
+
 def table_4_1_true_passive(lengths_mm, readout_sd_ln: float) -> tuple[pd.DataFrame, PassiveDeconvolution]:
     """:func:`deconvolve` applied to the printed Table 4.1 (indexed by animal)."""
     from insectmodel.reference import table_4_1
