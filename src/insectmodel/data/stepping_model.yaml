@@ -150,3 +150,10 @@ condition_overrides:
   # hind leg (issue 14): on the tread-plate like the middle legs, trunk on the holder (see trunk.held)
   hind_forward:
     trunk: {held: true}
+
+# Spectrum of the robustness noise (section 2.4.3.1 prints none; docs/stepping.md "Noise sampling"): the
+# correlation time (s) of the relative sensed-angle and activation noise.  0 = white, redrawn at every control
+# update (the default), whose effect grows as the update interval shrinks; > 0 = an Ornstein-Uhlenbeck process
+# of that correlation time, the same at every update interval (insectmodel.stepping.noise_sampling compares them).
+angle_noise_correlation_s: 0.0
+activation_noise_correlation_s: 0.0

@@ -12,6 +12,10 @@ every control update from a NumPy generator seeded explicitly:
   FT velocity with the same relative error),
 * activation noise: the muscles receive a * (1 + s_m * N(0,1)), clipped at 0.
 
+N(0,1) is white (redrawn at every update, the default) or, with ``angle_noise_correlation_s`` /
+``activation_noise_correlation_s`` > 0 in the model, an Ornstein-Uhlenbeck process of that correlation time
+(:class:`SensorNoise`; why: :mod:`insectmodel.stepping.noise_sampling`).
+
 The FT angular velocity the controller receives is the joint velocity passed through a first-order
 low-pass of time constant ``fco_velocity_tau_s`` (the femoral chordotonal organ's velocity
 response; updated at every control update, so independent of the physics time step).  The filter's
@@ -164,6 +168,33 @@ def lowpass_gain(interval_s: float, tau_s: float) -> float:
     return 1.0 - math.exp(-interval_s / tau_s) if tau_s > 0 else 1.0
 
 
+class SensorNoise:
+    """Unit-variance Gaussian noise sampled every control update: white (tau 0) or an Ornstein-Uhlenbeck
+    process of correlation time tau, exactly discretised (x <- x e^(-h/tau) + sqrt(1 - e^(-2h/tau)) N(0,1)),
+    so its statistics do not depend on the update interval h."""
+
+    def __init__(self, rng, width: int, interval_s: float, tau_s: float):
+        self.rng, self.width = rng, width
+        tau_s = float(tau_s)
+        if tau_s < 0:
+            raise ValueError(f"stepping noise correlation time must be >= 0, got {tau_s!r}")
+        self.phi = math.exp(-interval_s / tau_s) if tau_s > 0 else 0.0
+        self.x = None
+
+    def block(self, n: int) -> np.ndarray:
+        if self.phi == 0.0:
+            return self.rng.standard_normal((n, self.width))
+        from scipy.signal import lfilter
+
+        # the process starts in its stationary distribution; later blocks continue from the last value
+        x0 = self.rng.standard_normal(self.width) if self.x is None else self.x
+        z = self.rng.standard_normal((n, self.width))
+        c = math.sqrt(1.0 - self.phi * self.phi)
+        out, _ = lfilter([c], [1.0, -self.phi], z, axis=0, zi=(self.phi * x0)[None, :])
+        self.x = out[-1].copy()
+        return out
+
+
 def settle(s: Setup):
     """Hold all legs (stepping leg included) for settle_s."""
     m, d = s.model, s.data
@@ -209,6 +240,8 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
     noisy_a = cfg.angle_noise_rel > 0
     noisy_m = cfg.activation_noise_rel > 0
     rng = np.random.default_rng(cfg.seed)
+    noise_a = SensorNoise(rng, 4, cfg.control_interval_s, s.params.get("angle_noise_correlation_s", 0.0))
+    noise_m = SensorNoise(rng, 6, cfg.control_interval_s, s.params.get("activation_noise_correlation_s", 0.0))
     chunk = 8192
     na = nm = None
     t0 = d.time
@@ -235,13 +268,13 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
             contact = sv[13] > 0.0 if gc_collision else sv[6] > gc_thr
             if noisy_a:
                 if u % chunk == 0:
-                    na = 1.0 + cfg.angle_noise_rel * rng.standard_normal((chunk, 4))
+                    na = 1.0 + cfg.angle_noise_rel * noise_a.block(chunk)
                 r = na[u % chunk]
                 a_, b_, g_, gv = a_ * r[0], b_ * r[1], g_ * r[2], gv * r[3]
             state, acts = step(a_, b_, g_, gv, contact)
             if noisy_m:
                 if u % chunk == 0:
-                    nm = 1.0 + cfg.activation_noise_rel * rng.standard_normal((chunk, 6))
+                    nm = 1.0 + cfg.activation_noise_rel * noise_m.block(chunk)
                 r = nm[u % chunk]
                 acts = [max(0.0, x * y) for x, y in zip(acts, r)]
             if ext is not None:
