@@ -20,8 +20,8 @@ TEST_DIR = REPO / ".test"
 GENERATED = ("results", "reports", "logs", ".snakemake")
 
 
-def snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    env = dict(os.environ, MPLBACKEND="Agg", MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+def snakemake(workdir: Path, *args: str, check: bool = True, env: dict | None = None) -> subprocess.CompletedProcess:
+    env = dict(os.environ, MPLBACKEND="Agg", MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"), **(env or {}))
     proc = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(REPO / "Snakefile"), "--directory",
                            str(workdir), *args], capture_output=True, text=True, env=env)
     if check and proc.returncode != 0:
@@ -174,6 +174,27 @@ def test_adding_an_animal_reruns_only_its_own_and_the_pooled_jobs(finished_run, 
     pooled = {r for r, a in jobs if not a}
     for rule in ("simulation_population_models", "simulation_summary", "population_tables", "report_index"):
         assert rule in pooled, f"pooled rule {rule} is not re-planned after adding C: {sorted(pooled)}"
+
+@pytest.mark.slow
+def test_a_library_change_reruns_the_jobs_that_run_it_and_only_those(finished_run, tmp_path):
+    from insectmodel.provenance import package_root
+
+    # the library as the jobs would import it, from a copy put first on the path
+    lib = tmp_path / "lib"
+    shutil.copytree(package_root(), lib / "insectmodel", ignore=shutil.ignore_patterns("__pycache__"))
+    env = {"PYTHONPATH": os.pathsep.join([str(lib), os.environ.get("PYTHONPATH", "")]).rstrip(os.pathsep)}
+    proc = snakemake(finished_run, "-n", env=env)
+    assert "Nothing to be done" in proc.stdout + proc.stderr, "an unchanged copy of the library reruns jobs"
+    changed = lib / "insectmodel" / "stepping" / "analysis.py"
+    changed.write_text(changed.read_text() + "\n# an edit\n")
+    proc = snakemake(finished_run, "-n", env=env)
+    rules = {r for r, _ in planned_jobs(proc.stdout + proc.stderr)}
+    for rule in ("stepping_run", "stepping_state_table", "stepping_robustness", "hill_stepping_animal", "report_index"):
+        assert rule in rules, f"{rule} runs stepping/analysis.py but is not planned after its change: {sorted(rules)}"
+    untouched = {"validate_animal", "extract_animal", "kinetics_animal", "fit_animal", "simulation_activation",
+                 "simulation_models", "population_tables", "report_animal_page"} & rules
+    assert not untouched, f"jobs that do not run stepping/analysis.py rerun after its change: {sorted(untouched)}"
+
 
 @pytest.mark.slow
 def test_the_default_run_does_not_make_the_opt_in_population_study(finished_run):

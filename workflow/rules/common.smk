@@ -2,6 +2,7 @@
 import json
 from pathlib import Path
 
+from insectmodel.provenance import code_digest
 from insectmodel.rawdata import discover_animals, discover_rejected_folders
 
 RAW = Path(config["raw_data_dir"])
@@ -15,6 +16,17 @@ ANIMALS = discover_animals(RAW)
 # Folders whose names the workflow cannot carry (or symlinked folders): listed as rejected in the
 # validation summary and the report, never given to a rule (issue 11).
 REJECTED_FOLDERS = [list(r) for r in discover_rejected_folders(RAW)]
+
+
+# Library code as a job parameter: Snakemake reruns a job when its params change (default rerun trigger), but
+# it does not see the library code its script calls. Each rule passes code=code_version("<script>.py"), the
+# digest of the script and of every insectmodel module and data file it can run (insectmodel.provenance), so
+# that after a code change a plain `snakemake` reruns exactly the jobs whose code changed, and what follows them.
+SCRIPTS = Path(workflow.current_basedir).parent / "scripts"
+
+
+def code_version(script):
+    return code_digest(SCRIPTS / script)
 
 
 wildcard_constraints:

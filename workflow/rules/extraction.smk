@@ -25,6 +25,7 @@ rule extract_animal:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("extract_animal.py"),  # its library code (common.smk)
         folder=lambda wc: str(RAW / wc.animal),
         outdir=lambda wc: str(RESULTS / "extraction" / wc.animal),
     script:

@@ -29,6 +29,7 @@ checkpoint fit_animal:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("fit_animal.py"),  # its library code (common.smk)
         outdir=lambda wc: str(RESULTS / "fits" / wc.animal),
     script:
         "../scripts/fit_animal.py"
@@ -54,6 +55,7 @@ rule fit_animal_corrected:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("fit_animal_corrected.py"),  # its library code (common.smk)
         folder=lambda wc: str(RAW / wc.animal),
         outdir=lambda wc: str(RESULTS / "fits" / wc.animal),
     script:

@@ -26,6 +26,7 @@ rule hill_stepping_animal:
         runtime=3,
     params:
         **HILL_MODEL_PARAMS,
+        code=code_version("hill_stepping_animal.py"),  # its library code (common.smk)
     script:
         "../scripts/hill_stepping_animal.py"
 
@@ -47,6 +48,7 @@ rule hill_stepping_population:
         mem_mb=500,  # measured: job logs (resources: line), docs/development.md
         runtime=2,
     params:
+        code=code_version("hill_stepping_animal.py"),  # its library code (common.smk)
         animal="population",
         param_animals=lambda wc: hill_param_animals(),
         sim_animals=simulation_animals,
@@ -70,6 +72,8 @@ rule hill_stepping_linear:
     resources:
         mem_mb=500,  # measured: job logs (resources: line), docs/development.md
         runtime=2,
+    params:
+        code=code_version("hill_stepping_linear.py"),  # its library code (common.smk)
     script:
         "../scripts/hill_stepping_linear.py"
 
@@ -112,6 +116,7 @@ rule hill_stepping_summary:
         mem_mb=500,  # measured: job logs (resources: line), docs/development.md
         runtime=2,
     params:
+        code=code_version("hill_stepping_summary.py"),  # its library code (common.smk)
         animals=valid_animals,
         pattern_animals=lambda wc: [
             a for a in simulation_animals() for p in sorted((RAW / a / "patterns").glob("physiological_*.csv"))
@@ -137,6 +142,7 @@ rule hill_stepping_video:
         runtime=2,
     params:
         **HILL_MODEL_PARAMS,
+        code=code_version("hill_stepping_video.py"),  # its library code (common.smk)
     script:
         "../scripts/hill_stepping_video.py"
 

@@ -20,6 +20,7 @@ rule kinetics_animal:
         mem_mb=500,  # measured: job logs (resources: line), docs/development.md
         runtime=2,
     params:
+        code=code_version("kinetics_animal.py"),  # its library code (common.smk)
         folder=lambda wc: str(RAW / wc.animal),
     script:
         "../scripts/kinetics_animal.py"

@@ -40,6 +40,7 @@ rule population_tables:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("population_tables.py"),  # its library code (common.smk)
         all_animals=ANIMALS,
         example_animal=EXAMPLE_ANIMAL,
     script:
@@ -64,6 +65,7 @@ rule chapter_3_figures:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("chapter_3_figures.py"),  # its library code (common.smk)
         animal=EXAMPLE_ANIMAL,
     script:
         "../scripts/chapter_3_figures.py"
@@ -86,6 +88,7 @@ rule chapter_4_figures:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("chapter_4_figures.py"),  # its library code (common.smk)
         example=EXAMPLE_ANIMAL,
     script:
         "../scripts/chapter_4_figures.py"
@@ -121,6 +124,7 @@ rule ideal_fit_animal:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("ideal_fit_animal.py"),  # its library code (common.smk)
         outdir=lambda wc: str(RESULTS / "ideal" / wc.animal),
     script:
         "../scripts/ideal_fit_animal.py"
@@ -148,6 +152,8 @@ rule recovery_table:
     resources:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
+    params:
+        code=code_version("recovery_table.py"),  # its library code (common.smk)
     script:
         "../scripts/recovery_table.py"
 

@@ -27,6 +27,7 @@ rule population_study_model:
         mem_mb=500,
         runtime=5,
     params:
+        code=code_version("population_study_model.py"),  # its library code (common.smk)
         pairs=POP["pairs"],
         true_min_abs_rho=POP["true_min_abs_rho"],
         null_max_abs_rho=POP["null_max_abs_rho"],
@@ -51,6 +52,7 @@ rule population_study_draw:
         mem_mb=500,
         runtime=5,
     params:
+        code=code_version("population_study_draw.py"),  # its library code (common.smk)
         n=POP["n_max"],
         seed=lambda wc: replicate_seed(POP["seed"], int(wc.rep)),
     script:
@@ -75,6 +77,7 @@ rule population_study_virtual_lab:
         mem_mb=800,
         runtime=5,
     params:
+        code=code_version("population_study_virtual_lab.py"),  # its library code (common.smk)
         code_sha256=VL_CODE_SHA256,
     script:
         "../scripts/population_study_virtual_lab.py"
@@ -101,6 +104,8 @@ rule population_study_fit:
     resources:
         mem_mb=600,
         runtime=5,
+    params:
+        code=code_version("population_study_fit.py"),  # its library code (common.smk)
     script:
         "../scripts/population_study_fit.py"
 
@@ -123,6 +128,7 @@ rule population_study_gather_fits:
         mem_mb=500,
         runtime=5,
     params:
+        code=code_version("population_study_gather_fits.py"),  # its library code (common.smk)
         animals=POP_ANIMALS,
     script:
         "../scripts/population_study_gather_fits.py"
@@ -149,6 +155,7 @@ rule population_study_activation:
         mem_mb=1000,
         runtime=5,
     params:
+        code=code_version("population_study_activation.py"),  # its library code (common.smk)
         rep_dir=_pop_rep,
     script:
         "../scripts/population_study_activation.py"
@@ -172,6 +179,7 @@ rule population_study_gather_activation:
         mem_mb=500,
         runtime=5,
     params:
+        code=code_version("population_study_gather_activation.py"),  # its library code (common.smk)
         animals=POP_ANIMALS,
     script:
         "../scripts/population_study_gather_activation.py"
@@ -196,6 +204,7 @@ rule population_study_models:
         mem_mb=800,
         runtime=5,
     params:
+        code=code_version("population_study_models.py"),  # its library code (common.smk)
         sizes=POP["sizes"],
         rep_dir=_pop_rep,
     script:
@@ -227,6 +236,7 @@ rule population_study_summary:
         mem_mb=600,
         runtime=5,
     params:
+        code=code_version("population_study_summary.py"),  # its library code (common.smk)
         replicates=POP_REPLICATES,
         animals=POP_ANIMALS,
         sizes=POP["sizes"],

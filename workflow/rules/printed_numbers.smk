@@ -29,6 +29,8 @@ rule chapter_5_printed_numbers:
     resources:
         mem_mb=500,
         runtime=2,
+    params:
+        code=code_version("chapter_5_printed_numbers.py"),  # its library code (common.smk)
     script:
         "../scripts/chapter_5_printed_numbers.py"
 
@@ -48,6 +50,8 @@ rule power_law_fig_4_7:
     resources:
         mem_mb=300,
         runtime=1,
+    params:
+        code=code_version("power_law_fig_4_7.py"),  # its library code (common.smk)
     script:
         "../scripts/power_law_fig_4_7.py"
 

@@ -29,6 +29,8 @@ rule report_schematics:
     resources:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
+    params:
+        code=code_version("report_schematics.py"),  # its library code (common.smk)
     script:
         "../scripts/report_schematics.py"
 
@@ -49,6 +51,7 @@ rule report_animal_traces:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("report_animal_traces.py"),  # its library code (common.smk)
         folder=lambda wc: str(RAW / wc.animal),
     script:
         "../scripts/report_animal_traces.py"
@@ -72,6 +75,7 @@ rule report_animal_page:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("report_animal_page.py"),  # its library code (common.smk)
         raw=lambda wc: str(RAW),
         results=lambda wc: str(RESULTS),
     script:
@@ -98,6 +102,7 @@ rule report_index:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("report_index.py"),  # its library code (common.smk)
         raw=lambda wc: str(RAW),
         results=lambda wc: str(RESULTS),
         animals=ANIMALS,

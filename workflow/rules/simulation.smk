@@ -39,6 +39,7 @@ rule simulation_activation:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("simulation_activation.py"),  # its library code (common.smk)
         folder=lambda wc: str(RAW / wc.animal),
     script:
         "../scripts/simulation_activation.py"
@@ -66,6 +67,7 @@ rule simulation_own_models:
         mem_mb=500,  # .test run: 262 MB peak RSS (logs/benchmark); re-measure on a full run
         runtime=2,
     params:
+        code=code_version("simulation_own_models.py"),  # its library code (common.smk)
         folder=lambda wc: str(RAW / wc.animal),
     script:
         "../scripts/simulation_own_models.py"
@@ -88,6 +90,7 @@ rule simulation_population_models:
         mem_mb=500,  # .test run: 115 MB peak RSS
         runtime=2,
     params:
+        code=code_version("simulation_population_models.py"),  # its library code (common.smk)
         animals=simulation_animals,
     script:
         "../scripts/simulation_population_models.py"
@@ -112,6 +115,7 @@ rule simulation_models:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("simulation_models.py"),  # its library code (common.smk)
         folder=lambda wc: str(RAW / wc.animal),
     script:
         "../scripts/simulation_models.py"
@@ -161,6 +165,7 @@ rule simulation_summary:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("simulation_summary.py"),  # its library code (common.smk)
         animals=simulation_animals,
         sim_dir=str(SIM),
     script:

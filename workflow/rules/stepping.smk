@@ -44,6 +44,7 @@ rule stepping_run:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("stepping_run.py"),  # its library code (common.smk)
         section=STEP,
         dt_divisor=1,
     script:
@@ -65,6 +66,7 @@ rule stepping_run_half_dt:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("stepping_run.py"),  # its library code (common.smk)
         section=STEP,
         dt_divisor=2,
     script:
@@ -86,6 +88,7 @@ rule stepping_run_quarter_dt:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("stepping_run.py"),  # its library code (common.smk)
         section=STEP,
         dt_divisor=4,
     script:
@@ -120,6 +123,7 @@ rule stepping_figure:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("stepping_figure.py"),  # its library code (common.smk)
         section=STEP,
         condition=lambda wc: STEP_COND_OF_FIG[wc.fig],
     script:
@@ -149,6 +153,7 @@ rule stepping_state_table:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("stepping_state_table.py"),  # its library code (common.smk)
         condition=lambda wc: STEP_COND_OF_TABLE[wc.table],
     script:
         "../scripts/stepping_state_table.py"
@@ -173,6 +178,7 @@ rule stepping_table_2_1:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("stepping_table_2_1.py"),  # its library code (common.smk)
         section=STEP,
     script:
         "../scripts/stepping_table_2_1.py"
@@ -206,6 +212,7 @@ rule stepping_summary:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("stepping_summary.py"),  # its library code (common.smk)
         section=STEP,
         conditions=STEP_CONDITIONS,
     script:
@@ -239,6 +246,7 @@ rule stepping_robustness:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=5,
     params:
+        code=code_version("stepping_robustness.py"),  # its library code (common.smk)
         section=STEP,
     script:
         "../scripts/stepping_robustness.py"
@@ -271,6 +279,7 @@ rule stepping_working_point:
         mem_mb=500,  # measured: job logs (resources: line), docs/development.md
         runtime=11,
     params:
+        code=code_version("stepping_working_point.py"),  # its library code (common.smk)
         section=STEP,
     script:
         "../scripts/stepping_working_point.py"
@@ -295,6 +304,7 @@ rule stepping_video:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("stepping_video.py"),  # its library code (common.smk)
         section=STEP,
     script:
         "../scripts/stepping_video.py"

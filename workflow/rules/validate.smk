@@ -20,6 +20,7 @@ checkpoint validate_animal:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("validate_animal.py"),  # its library code (common.smk)
         folder=lambda wc: str(RAW / wc.animal),
     script:
         "../scripts/validate_animal.py"
@@ -41,6 +42,7 @@ rule validation_summary:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("validation_summary.py"),  # its library code (common.smk)
         # folders that cannot be animals (names outside the allowed pattern, symlinks): listed, never run
         rejected=REJECTED_FOLDERS,
     script:

@@ -57,6 +57,7 @@ rule virtual_lab_review:
         mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("virtual_lab_review.py"),  # its library code (common.smk)
         folder=lambda wc, input: str(Path(input.metadata).parent),
         figures=lambda wc, output: str(Path(output.fig_3_1).parent),
         review=lambda wc, output: str(Path(output.review[0]).parent),
@@ -81,6 +82,7 @@ rule virtual_lab_ideal_animal:
         mem_mb=600,  # measured: benchmarks/job_resources.py, docs/development.md
         runtime=2,
     params:
+        code=code_version("virtual_lab_ideal.py"),  # its library code (common.smk)
         seed=lambda wc: VL["seeds"][wc.animal],
         # the generator's code: a changed virtual muscle re-makes the ideal recordings (params trigger)
         code_sha256=VL_CODE_SHA256,
