@@ -6,9 +6,10 @@ docs/errata.md "Table 2.9, front leg"). This script asks whether *any* setting o
 parameters (none of them printed) gives that loop on the loaded ground, with the printed controller and thresholds
 and no fCO low-pass: it draws every parameter of :data:`SPACE` log-uniformly in its box, the ground as a one-axis
 tread-band along the body (70 % of the draws) or the two-axis plate, the trunk free or on the holder (50 %), runs
-4 s (analysis from 1 s) and counts the stance ends.
+4 s (analysis from 1 s) and counts the stance ends. ``--ground slippery`` asks the same on the thesis's own
+frictionless ground (section 2.2.2), GC by collision or by the normal force (50 %); the plate draws are unused.
 
-    .venv/bin/python benchmarks/front_leg_search.py [--draws 1500] [--seed 5] [--out draws.jsonl]
+    .venv/bin/python benchmarks/front_leg_search.py [--draws 1500] [--seed 5] [--ground plate|slippery] [--out X]
 
 A draw *takes the loop* when its cycle count is that of stepping (3-12 cycles in the 3 s analysed; the normal
 front period is 0.3-0.6 s), its macro conformity is at least 0.9 and every stance ends RDE -> RLE by PEP. The
@@ -51,37 +52,48 @@ DURATION_S = 4.0
 START_S = 1.0
 
 
-def overrides(x: dict, band: bool, held: bool) -> dict:
-    """Model overrides of one draw: the loaded ground (collision GC, 5 ms contacts, no fCO low-pass) plus `x`."""
-    ov = {"ground": {"model": "tread_plate", "slide_axes": ["x"] if band else ["x", "y"]},
-          "ground_contact_signal": "collision", "contact": {"solref": [0.005, 1.0]}, "fco_velocity_tau_s": 0.0,
-          "trunk": {"held": bool(held)}}
+def overrides(x: dict, band: bool, held: bool, ground: str = "plate", gc: str = "collision") -> dict:
+    """Model overrides of one draw plus `x`: no fCO low-pass; the loaded ground (collision GC, 5 ms contacts), or
+    the thesis's frictionless ground with GC by collision or by force (then the plate's mass and damping draws
+    are unused)."""
+    if ground == "plate":
+        ov = {"ground": {"model": "tread_plate", "slide_axes": ["x"] if band else ["x", "y"]},
+              "ground_contact_signal": "collision", "contact": {"solref": [0.005, 1.0]}}
+    elif ground == "slippery":
+        ov = {"ground": {"model": "slippery"}, "ground_contact_signal": gc}
+    else:
+        raise ValueError(f"front_leg_search: unknown ground {ground!r} (plate or slippery)")
+    ov.update(fco_velocity_tau_s=0.0, trunk={"held": bool(held)})
     for name, value in x.items():
         path = SPACE[name][0]
         d = ov
         for p in path[:-1]:
             d = d.setdefault(p, {})
-        d[path[-1]] = float(value)
+        if not (ground == "slippery" and path[0] == "ground"):
+            d[path[-1]] = float(value)
     return ov
 
 
-def draw(rng) -> tuple[dict, bool, bool]:
+def draw(rng, ground: str = "plate") -> tuple[dict, bool, bool, str]:
     x = {k: float(math.exp(rng.uniform(math.log(lo), math.log(hi)))) for k, (_, lo, hi) in SPACE.items()}
-    return x, bool(rng.random() < 0.7), bool(rng.random() < 0.5)
+    band, held = bool(rng.random() < 0.7), bool(rng.random() < 0.5)
+    # the GC mode is drawn on the frictionless ground only, so the plate draws of a seed stay what they were
+    gc = ("collision" if rng.random() < 0.5 else "force") if ground == "slippery" else "collision"
+    return x, band, held, gc
 
 
 def evaluate(args) -> dict:
-    i, x, band, held = args
+    i, x, band, held, gc, ground = args
     from insectmodel.stepping import analysis, simulate
 
     cond = "front_forward"
-    r = simulate.run(simulate.RunConfig(cond, DURATION_S, model_overrides=overrides(x, band, held)))
+    r = simulate.run(simulate.RunConfig(cond, DURATION_S, model_overrides=overrides(x, band, held, ground, gc)))
     s = analysis.summary(r.transitions, cond, DURATION_S, start_s=START_S)
     tr = r.transitions[r.transitions.time_s >= START_S]
     ends = tr[tr.from_state.str.match(r"^RD") & tr.to_state.str.match(r"^RL")]
     by_pep = int(((ends.from_state == "RDE") & (ends.to_state == "RLE") & (ends.signal == "pep")).sum())
     kinds = {f"{a}->{b} by {g}": int(n) for (a, b, g), n in ends.groupby(["from_state", "to_state", "signal"]).size().items()}
-    return dict(draw=i, band=band, held=held, x=x, cycles=int(s["cycles"]), conformity=float(s["conformity"]),
+    return dict(draw=i, ground=ground, band=band, held=held, gc=gc if ground == "slippery" else "collision", x=x, cycles=int(s["cycles"]), conformity=float(s["conformity"]),
                 strict_conformity=float(s["strict_conformity"]), stance_ends=int(len(ends)), rde_rle_by_pep=by_pep,
                 ends=kinds)
 
@@ -101,11 +113,14 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--draws", type=int, default=1500)
     ap.add_argument("--seed", type=int, default=5)
+    ap.add_argument("--ground", choices=("plate", "slippery"), default="plate",
+                    help="plate: the loaded ground (band or two-axis plate); slippery: the thesis's frictionless "
+                         "ground, GC by collision or force (half the draws each)")
     ap.add_argument("--processes", type=int, default=2)
     ap.add_argument("--out", default=None, help="one JSON line per draw")
     a = ap.parse_args(argv)
     rng = np.random.default_rng(a.seed)
-    jobs = [(i, *draw(rng)) for i in range(a.draws)]
+    jobs = [(i, *draw(rng, a.ground), a.ground) for i in range(a.draws)]
     with mp.get_context("spawn").Pool(a.processes) as pool:
         rows = sorted(pool.map(evaluate, jobs, chunksize=8), key=lambda r: r["draw"])
     if a.out:

@@ -209,10 +209,32 @@ def test_fco_velocity_lowpass_gain_is_the_exact_first_order_step_response():
         simulate.lowpass_gain(5e-4, -0.01)
 
 
-def test_front_leg_needs_the_sensed_velocity_lowpass():
-    # without the fCO low-pass the front stance ends RDF -> RLF (dashed path of Table 2.10) at dt/2:
-    # the AR/not-AR sliding mode at v_AR documented in docs/stepping.md ("Front leg")
-    cfg = pipeline.run_config(dict(SECTION, model={"fco_velocity_tau_s": 0.0}), "front_forward", duration_s=3.0,
+@pytest.mark.parametrize("divisor", [1, 2])
+def test_front_leg_steps_without_a_sensor_filter_and_ends_every_stance_at_pep(divisor):
+    """Issue 14: the front leg's default (stepping_model.yaml condition_overrides.front_forward) reads the
+    instantaneous FT velocity, takes the Table 2.10 loop at dt and dt/2, and every stance ends by PEP (section
+    2.4.4); its RDE phase is a sliding mode on v_AR (RDF <-> RDE within a few ms), so the raw sequence is not the
+    normal one."""
+    p = body.model_params(SECTION.get("model") or {}, "front_forward")
+    assert p["fco_velocity_tau_s"] == 0 and p["ground"]["model"] == "slippery" and p["ground_contact_signal"] == "collision"
+    cfg = pipeline.run_config(SECTION, "front_forward", duration_s=4.0, timestep_s=SECTION["timestep_s"] / divisor)
+    tr = simulate.run(cfg).transitions
+    s = analysis.summary(tr, "front_forward", 4.0, start_s=START_S)
+    assert s["cycles"] >= 4 and s["conformity"] == 1.0 and s["strict_conformity"] == 0.0
+    late = tr[tr.time_s >= START_S]
+    ends = late[late.from_state.str.startswith("RD") & late.to_state.str.startswith("RL")]
+    assert len(ends) >= s["cycles"] and set(ends.signal) == {"pep"}
+    chatter = ((late.from_state == "RDF") & (late.to_state == "RDE")).sum()
+    assert chatter > 10 * s["cycles"]  # the sliding mode: many RDF -> RDE entries per stance
+
+
+def test_the_issue_6_front_leg_without_its_lowpass_loses_the_loop_at_half_dt():
+    # the previous default (stance_probe.ISSUE6) needed its 50 ms fCO low-pass: without it the stance ends
+    # RDF -> RLF (dashed path of Table 2.10) at dt/2 (docs/stepping.md, "Front leg")
+    from insectmodel.stepping import stance_probe
+
+    model = body._merge(stance_probe.ISSUE6, {"fco_velocity_tau_s": 0.0}, "model.leg_overrides")
+    cfg = pipeline.run_config(dict(SECTION, model=model), "front_forward", duration_s=3.0,
                               timestep_s=SECTION["timestep_s"] / 2)
     s = analysis.summary(simulate.run(cfg).transitions, "front_forward", 3.0, start_s=START_S)
     assert s["cycles"] >= 4 and s["conformity"] == 0.0

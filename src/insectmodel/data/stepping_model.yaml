@@ -112,11 +112,8 @@ hind_mirror_magnitude: false
 settle_s: 0.5             # all legs held before the controller starts
 
 # FT velocity as the femoral chordotonal organ senses it (AR's velocity part, Table 2.3): first-order
-# low-pass of this time constant (s; 0 = the instantaneous joint velocity).  Makes the AR/not-AR
-# switching independent of the time step.  The value is a working point, not a measured fCO
-# constant: the front leg conforms only for about 50-55 ms at v_AR 300 deg/s (45 and 60 ms fail;
-# docs/stepping.md, Gaps);
-# middle legs are unaffected, the hind leg has no velocity signal.
+# low-pass of this time constant (s; 0 = the instantaneous joint velocity, every condition now).  The
+# issue-6 front leg needed 50 ms (a working point, not a measured fCO constant; docs/stepping.md).
 fco_velocity_tau_s: 0.0
 
 # Ground under the stepping leg (docs/stepping.md, "Ground").  "slippery": the frictionless plane of
@@ -137,16 +134,29 @@ ground:
   # one running across it
   slide_axes: [x, y]
 
-# Per-condition overrides (applied after the keys above, before config's `model:`).  The front leg
-# does not step on the tread-plate with the Table 2.5 activations and any muscle scaling found so
-# far (docs/stepping.md, Gaps): it keeps the issue-6 working point (frictionless ground, force GC,
-# 20 ms contacts, the 50 ms fCO low-pass), which issue 14 asks to replace.  Not done.
+# Per-condition overrides (applied after the keys above, before config's `model:`).
 condition_overrides:
+  # front leg (issue 14; docs/stepping.md "Front leg"): the thesis's own frictionless ground (section 2.2.2),
+  # GC by collision, the trunk on the holder, no fCO low-pass, and front-leg muscles from a random search over
+  # all 16 free front-leg parameters (benchmarks/front_leg_search.py --ground slippery --draws 1500 --seed 5,
+  # draw 856, rounded to two digits).  On the loaded tread-plate no draw of 1500 takes the Table 2.10 loop;
+  # on this ground 4 do, and of those the one kept has the widest +-30 % box (100 %, 67 points) and tolerates the
+  # thesis's 5 % angle / 50 % activation noise (checked again on seeds 21-23, which the choice did not see).
+  # The stance's RDE phase is a sliding mode on v_AR (RDF <-> RDE every 1-3 ms), which the macro conformity
+  # reads as one RDE visit; strict conformity is 0.  v_AR 230 deg/s is the front leg's (not printed).
   front_forward:
     ground: {model: slippery}
-    ground_contact_signal: force
+    ground_contact_signal: collision
     contact: {solref: [0.02, 1.0]}
-    fco_velocity_tau_s: 0.05
+    fco_velocity_tau_s: 0.0
+    trunk: {held: true}
+    ar_flexion_velocity_deg_s: 230.0
+    leg_overrides:
+      front:
+        fmax_scale: {flx: 1.05, ext: 0.27, dep: 4.9, lev: 2.0, pro: 1.4, ret: 1.2}
+        muscle: {alpha: {fmax: 1150.0, vmax: 9.4, k_l: 1.8}, gamma: {vmax: 14.0, k_l: 2.6}}
+        passive: {alpha: {stiffness_mN_mm_rad: 170.0}}
+        armature_kg_mm2: {gamma: 0.5}
   # hind leg (issue 14): on the tread-plate like the middle legs, trunk on the holder (see trunk.held)
   hind_forward:
     trunk: {held: true}

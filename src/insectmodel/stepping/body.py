@@ -55,7 +55,7 @@ def _merge(base: dict, over: dict, where: str = "model") -> dict:
     out = copy.deepcopy(base)
     for k, v in (over or {}).items():
         # per-leg / per-condition override sets may add keys: checked when they are applied
-        if k not in out and not where.startswith(("model.leg_overrides", "model.condition_overrides")):
+        if k not in out and "leg_overrides" not in where.split(".") and not where.startswith("model.condition_overrides"):
             raise KeyError(f"stepping {where}: unknown key {k!r}; known keys: {sorted(out)}")
         if k in out and isinstance(out[k], dict) and isinstance(v, dict) and out[k]:
             out[k] = _merge(out[k], v, f"{where}.{k}")

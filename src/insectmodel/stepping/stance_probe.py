@@ -23,17 +23,37 @@ from insectmodel.stepping.controller import StepController
 
 CONDITION = "front_forward"
 
+# The issue-6 front leg these variants were measured on (the default until issue 14's random search moved the
+# front leg to its own working point, stepping_model.yaml condition_overrides.front_forward): frictionless ground,
+# force GC, 20 ms contacts, the 50 ms fCO low-pass, the free trunk, v_AR 300 deg/s and the front muscles of
+# leg_overrides.front.  Pinned here so that the probe's numbers stay those of that model.
+ISSUE6 = {
+    "ground": {"model": "slippery"},
+    "ground_contact_signal": "force",
+    "contact": {"solref": [0.02, 1.0]},
+    "fco_velocity_tau_s": 0.05,
+    "trunk": {"held": False},
+    "ar_flexion_velocity_deg_s": 300.0,
+    "leg_overrides": {"front": {
+        "fmax_scale": {"flx": 0.5, "ext": 1.0, "dep": 0.85, "lev": 1.0, "pro": 1.0, "ret": 1.0},
+        "muscle": {"alpha": {"fmax": 450.0, "vmax": 4.0, "k_l": 4.0}, "gamma": {"vmax": 4.0, "k_l": 4.0}},
+        "passive": {"alpha": {"stiffness_mN_mm_rad": 30.0}},
+        "armature_kg_mm2": {"gamma": 0.4},
+    }},
+}
+
 # The front leg on the loaded tread-plate of the middle and hind legs (collision GC, 5 ms contacts, no
 # fCO low-pass), trunk on the holder, depressor 3x the issue-6 value (the previous session's finding:
 # this removes the touch-down chatter), then one change at a time.  Model overrides on top of
 # stepping_model.yaml (they replace the yaml's front_forward condition overrides).
-_PLATE = {
+_PLATE_ONLY = {
     "ground": {"model": "tread_plate"},
     "ground_contact_signal": "collision",
     "contact": {"solref": [0.005, 1.0]},
     "fco_velocity_tau_s": 0.0,
     "trunk": {"held": True},
 }
+_PLATE = body._merge(ISSUE6, _PLATE_ONLY, "model.leg_overrides")  # on the issue-6 front leg
 
 
 def _front(**scale) -> dict:
@@ -50,7 +70,7 @@ def _merge(*parts: dict) -> dict:
 
 
 VARIANTS: dict[str, tuple[str, dict]] = {
-    "issue6": ("default (issue-6 point: slippery ground, force GC, 20 ms contacts, 50 ms fCO low-pass)", {}),
+    "issue6": ("issue-6 point: slippery ground, force GC, 20 ms contacts, 50 ms fCO low-pass", ISSUE6),
     "plate": ("tread-plate, holder, no filter, depressor 2.55, flexor 0.5", _merge(_PLATE, _front())),
     "plate_flx1": ("plate, flexor 1.0 (stance flexion reaches v_AR)", _merge(_PLATE, _front(fmax_scale={"flx": 1.0}))),
     "plate_flx1.2": ("plate, flexor 1.2", _merge(_PLATE, _front(fmax_scale={"flx": 1.2}))),
