@@ -140,7 +140,7 @@ condition_overrides:
   # GC by collision, the trunk on the holder, no fCO low-pass, and front-leg muscles from a random search over
   # all 16 free front-leg parameters (benchmarks/front_leg_search.py --ground slippery --draws 1500 --seed 5,
   # draw 856, rounded to two digits).  On the loaded tread-plate no draw of 1500 takes the Table 2.10 loop;
-  # on this ground 4 do, and of those the one kept has the widest +-30 % box (100 %, 67 points) and tolerates the
+  # on this ground 4 do, and of those the one kept has the widest +-30 % box (100 %, 66 points) and tolerates the
   # thesis's 5 % angle / 50 % activation noise (checked again on seeds 21-23, which the choice did not see).
   # The stance's RDE phase is a sliding mode on v_AR (RDF <-> RDE every 1-3 ms), which the macro conformity
   # reads as one RDE visit; strict conformity is 0.  v_AR 230 deg/s is the front leg's (not printed).
