@@ -55,11 +55,21 @@ def manifest_of(animal):
     return str(MANIFEST).format(animal=animal)
 
 
+# Verdicts read once per Snakemake process. checkpoints.get() succeeds only once the animal's validation job
+# is done or up to date in this run (its output is then final for the run), so a cached verdict never goes
+# stale, and before that get() raises as before. Without the cache every per-animal input function that asks
+# which animals are valid re-read every animal's status file: O(N^2) file reads in the number of animals.
+_VALIDATION_VERDICTS = {}
+
+
 def animal_passed_validation(animal):
     """Read the validation checkpoint's verdict for one animal (evaluated at run time)."""
-    status = checkpoints.validate_animal.get(animal=animal).output.status
-    with open(status) as fh:
-        return json.load(fh)["valid"]
+    verdict = _VALIDATION_VERDICTS.get(animal)
+    if verdict is None:
+        status = checkpoints.validate_animal.get(animal=animal).output.status
+        with open(status) as fh:
+            verdict = _VALIDATION_VERDICTS[animal] = bool(json.load(fh)["valid"])
+    return verdict
 
 
 def valid_animals(*_):
@@ -157,9 +167,12 @@ def simulation_parameter_animals(wildcards):
     """Whose parameters.tsv a chapter-5 per-animal job reads: the animal's own, and every chapter-5
     animal's only when its own fit lacks a parameter (filled with their mean). So adding an animal does
     not rerun another animal's activation search."""
+    return parameter_animals_of(wildcards.animal)
+
+
+def parameter_animals_of(a):
     from insectmodel.simulation.pipeline import needs_fallback
 
-    a = wildcards.animal
     if not needs_fallback(_fit_parameters_of(a)):
         return [a]
     others = simulation_animals()
