@@ -134,7 +134,7 @@ def main() -> int:
             prev = [ln[2:] for ln in block.splitlines()[1:] if ln.startswith("# ") and not ln.startswith("# NOT MEASURED")
                     and not ln.startswith(f"# {args.only}* ")]
             provenance = prev + [f"{args.only}* rules: measured {stamp} on {platform.node()} from the {len(jobs)} jobs of "
-                                 f"one `snakemake {args.only}` run (opt-in target; same policy)"]
+                                 f"one run in {Path(args.workdir).name}/ (rules {args.only}*; same policy)"]
             req = out
         TABLE.write_text(out.to_csv(sep="\t", index=False, float_format="%.6g", lineterminator="\n"))
         PROFILE.write_text(head + profile_block(req, provenance) + tail)

@@ -156,10 +156,13 @@ def test_activation_delays_of_a_first_order_lag():
 
 
 def test_animal_without_chapter5_dynamics_gets_the_mean_and_is_flagged(tmp_path):
+    from insectmodel.simulation.pipeline import write_models, write_population_models
+
     rows = {}
     for a in ("A", "B", "J"):
         h = HillParameters.from_table_4_1(a)
-        p = tmp_path / f"{a}_parameters.tsv"
+        p = tmp_path / "fits" / a / "parameters.tsv"
+        p.parent.mkdir(parents=True)
         pd.DataFrame({"parameter": list(h.to_dict()), "value": list(h.to_dict().values())}).to_csv(p, sep="\t", index=False)
         rows[a] = str(p)
     par = {}
@@ -167,10 +170,22 @@ def test_animal_without_chapter5_dynamics_gets_the_mean_and_is_flagged(tmp_path)
         p = tmp_path / f"{a}_par.tsv"
         p.write_text("paradigm\ttau_s\tscaling\nIM_all\t0.04\t5\nIT_phys\t%g\t4\n" % tau)
         par[a] = str(p)
-    models, source, sims = hill_pipeline.load_models(rows, par)
-    assert sims == ["A", "B"]
-    assert source["J"].startswith("chapter-5 mean") and source["A"].startswith("own")
-    assert models["J"].ad.tau_it_s == pytest.approx(1 / np.mean([1 / 0.05, 1 / 0.025]))  # rates averaged
-    conf = hill_pipeline.configurations(models, sims, "J")
-    assert conf["fmax_specific"].hill.Fmax == pytest.approx(models["J"].hill.Fmax)
-    assert conf["fmax_averaged"].hill.Fmax == pytest.approx((models["A"].hill.Fmax + models["B"].hill.Fmax) / 2)
+    pop_path = tmp_path / "population_models.json"
+    pop = write_population_models({a: rows[a] for a in ("A", "B")}, par, pop_path)  # chapter 5's pooled file
+    own_a = tmp_path / "A_own_models.json"
+    write_models({"muscle_specific": pop["A"]}, own_a)
+    # J: its own fit, the chapter-5 mean activation dynamics, flagged; A: chapter 5's own model, read back exactly
+    j, j_source = hill_pipeline.own_model_from_inputs("J", {"params": [rows["J"]], "population": str(pop_path)})
+    a, a_source = hill_pipeline.own_model_from_inputs("A", {"own": str(own_a)})
+    assert j_source.startswith("chapter-5 mean") and a_source.startswith("own")
+    assert a == pop["A"]
+    assert j.hill == HillParameters.from_table_4_1("J")
+    assert j.ad.tau_it_s == pytest.approx(1 / np.mean([1 / 0.05, 1 / 0.025]))  # rates averaged
+    with pytest.raises(ValueError, match="population_models.json"):
+        hill_pipeline.own_model_from_inputs("J", {"params": [rows["J"]]})
+    conf = hill_pipeline.averaged_configurations(j, pop)
+    assert conf["fmax_specific"].hill.Fmax == pytest.approx(j.hill.Fmax)
+    assert conf["fmax_specific"].hill.k1 == pytest.approx((pop["A"].hill.k1 + pop["B"].hill.k1) / 2)  # the rest averaged
+    assert conf["fmax_averaged"].hill.Fmax == pytest.approx((pop["A"].hill.Fmax + pop["B"].hill.Fmax) / 2)
+    assert conf["fmax_averaged"].ad == j.ad
+    assert set(hill_pipeline.averaged_configurations(None, pop)) == {"all_averaged"}

@@ -139,8 +139,9 @@ def test_planned_jobs_reads_rule_and_animal():
 
 # Per-animal jobs that read a pooled file by definition: the averaged and leave-one-out configurations
 # (Fig 5.1; chapter 5 and the Hill-muscle stepping) change when an animal joins the mean, and the
-# animal's report page shows them. Everything else of another animal must not rerun.
-POOLED_PER_ANIMAL = {"simulation_models", "hill_stepping_animal", "report_animal_page"}
+# animal's report page shows them. Everything else of another animal must not rerun; in particular the
+# individual model's stepping runs (hill_stepping_animal) of a chapter-5 animal read its own files only.
+POOLED_PER_ANIMAL = {"simulation_models", "hill_stepping_configurations", "report_animal_page"}
 
 
 @pytest.mark.slow
@@ -162,17 +163,19 @@ def test_adding_an_animal_reruns_only_its_own_and_the_pooled_jobs(finished_run, 
 
     borrowing = {a for a in ("A", "B") if needs_fallback(copy / "results" / "fits" / a / "parameters.tsv")}
     assert borrowing != {"A", "B"}, "no animal of .test has a complete fit: the check below would test nothing"
-    fallback_rules = {"simulation_activation", "simulation_own_models"}
+    # (its own_models.json changes, and with it its individual-model stepping, hill_stepping_animal)
+    fallback_rules = {"simulation_activation", "simulation_own_models", "hill_stepping_animal"}
     others = sorted({(r, a) for r, a in jobs if a and a != "C" and r not in POOLED_PER_ANIMAL
                      and not (a in borrowing and r in fallback_rules)})
     assert not others, f"adding animal C reruns other animals' own jobs: {others}"
     mine = {r for r, a in jobs if a == "C"}
     # positive control: C itself goes through every per-animal stage, and the pooled chapter-5 jobs rerun
     for rule in ("kinetics_animal", "report_animal_traces", "simulation_activation", "simulation_own_models",
-                 "simulation_models", "report_animal_page"):
+                 "simulation_models", "hill_stepping_animal", "hill_stepping_configurations", "report_animal_page"):
         assert rule in mine, f"{rule} of the new animal C is not planned: {sorted(mine)}"
     pooled = {r for r, a in jobs if not a}
-    for rule in ("simulation_population_models", "simulation_summary", "population_tables", "report_index"):
+    for rule in ("simulation_population_models", "simulation_summary", "hill_stepping_population", "population_tables",
+                 "report_index"):
         assert rule in pooled, f"pooled rule {rule} is not re-planned after adding C: {sorted(pooled)}"
 
 @pytest.mark.slow

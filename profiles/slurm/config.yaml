@@ -60,6 +60,7 @@ config:
 # of the default config; Snakemake process 249 MiB. Policy: mem_mb = 1.5 x peak RSS (script + child) + 499 MiB,
 # rounded up to 100, >= 500; runtime = 2.0 x longest job + 60 s, in minutes, >= 5.
 # Per-job numbers: profiles/slurm/measured_resources.tsv
+# hill_stepping* rules: measured 2026-12-18 on vm from the 22 jobs of one run in work/ (rules hill_stepping*; same policy)
 # NOT MEASURED (no finished job in the measured run; default-resources apply): population_study, stepping_run_quarter_dt
 set-threads:
   chapter_3_figures: 1
@@ -69,6 +70,7 @@ set-threads:
   fit_animal: 1
   fit_animal_corrected: 1
   hill_stepping_animal: 1
+  hill_stepping_configurations: 1
   hill_stepping_linear: 1
   hill_stepping_population: 1
   hill_stepping_summary: 1
@@ -116,10 +118,11 @@ set-resources:
   extract_animal: {mem_mb: 800, runtime: 5}
   fit_animal: {mem_mb: 800, runtime: 5}
   fit_animal_corrected: {mem_mb: 800, runtime: 5}
-  hill_stepping_animal: {mem_mb: 1000, runtime: 5}
-  hill_stepping_linear: {mem_mb: 800, runtime: 5}
-  hill_stepping_population: {mem_mb: 1000, runtime: 5}
-  hill_stepping_summary: {mem_mb: 800, runtime: 5}
+  hill_stepping_animal: {mem_mb: 1200, runtime: 5}
+  hill_stepping_configurations: {mem_mb: 1100, runtime: 5}
+  hill_stepping_linear: {mem_mb: 900, runtime: 5}
+  hill_stepping_population: {mem_mb: 1200, runtime: 5}
+  hill_stepping_summary: {mem_mb: 1000, runtime: 5}
   hill_stepping_video: {mem_mb: 1700, runtime: 5}
   ideal_fit_animal: {mem_mb: 800, runtime: 5}
   kinetics_animal: {mem_mb: 700, runtime: 5}

@@ -1,7 +1,9 @@
 # Stage: muscle-driven stepping (issue 15). The fitted extensor of every valid animal (chapters 3-5) is
 # the FT extensor of the chapter-2 middle leg. Library: insectmodel.stepping.hill_pipeline.
-# Per valid animal: its configurations x conditions (individual model also at dt/2 and under noise);
-# once: the all-averaged configuration and the linear-muscle references; pooled tables, figures, video.
+# Per valid animal: the individual model x conditions (also at dt/2 and under noise) from the animal's own
+# files (hill_stepping_animal), then the averaged configurations from the pooled chapter-5 models
+# (hill_stepping_configurations); once: the all-averaged configuration and the linear-muscle references;
+# pooled tables, figures, video.
 
 
 include: "hill_stepping_helpers.smk"
@@ -9,9 +11,9 @@ include: "hill_stepping_helpers.smk"
 
 rule hill_stepping_animal:
     input:
-        **HILL_MODEL_INPUTS,
+        unpack(hill_own_inputs),
     output:
-        runs=HILL_DIR / "{animal}" / "runs.tsv",
+        runs=HILL_DIR / "{animal}" / "own_runs.tsv",
         trajectory=HILL_DIR / "{animal}" / "trajectory.tsv",
         robustness=HILL_DIR / "{animal}" / "robustness.tsv",
     log:
@@ -31,10 +33,35 @@ rule hill_stepping_animal:
         "../scripts/hill_stepping_animal.py"
 
 
+# The averaged configurations of one animal (Fig 5.1: fmax_averaged, fmax_specific) need the chapter-5 means,
+# so they rerun when an animal joins the means; the individual model's runs above do not.
+rule hill_stepping_configurations:
+    input:
+        unpack(hill_own_inputs),
+        own_runs=HILL_DIR / "{animal}" / "own_runs.tsv",
+        pooled=SIM / "population_models.json",
+    output:
+        runs=HILL_DIR / "{animal}" / "runs.tsv",
+    log:
+        "logs/hill_stepping/{animal}_configurations.log",
+    benchmark:
+        "logs/benchmark/hill_stepping_configurations/{animal}.tsv"
+    conda:
+        ENV
+    threads: 1
+    resources:
+        mem_mb=500,  # as hill_stepping_animal (same process shape, fewer runs)
+        runtime=2,
+    params:
+        **HILL_MODEL_PARAMS,
+        code=code_version("hill_stepping_configurations.py"),  # its library code (common.smk)
+    script:
+        "../scripts/hill_stepping_configurations.py"
+
+
 rule hill_stepping_population:
     input:
-        params=lambda wc: [str(RESULTS / "fits" / a / FIT_PARAMETERS) for a in hill_param_animals()],
-        paradigms=per_simulation_animal(str(SIM / "{animal}" / "activation_paradigms.tsv")),
+        population=SIM / "population_models.json",
     output:
         runs=HILL_DIR / "population" / "runs.tsv",
     log:
@@ -48,13 +75,9 @@ rule hill_stepping_population:
         mem_mb=500,  # measured: job logs (resources: line), docs/development.md
         runtime=2,
     params:
-        code=code_version("hill_stepping_animal.py"),  # its library code (common.smk)
-        animal="population",
-        param_animals=lambda wc: hill_param_animals(),
-        sim_animals=simulation_animals,
-        folder="",
+        code=code_version("hill_stepping_population.py"),  # its library code (common.smk)
     script:
-        "../scripts/hill_stepping_animal.py"
+        "../scripts/hill_stepping_population.py"
 
 
 rule hill_stepping_linear:
@@ -127,7 +150,7 @@ rule hill_stepping_summary:
 
 rule hill_stepping_video:
     input:
-        **HILL_MODEL_INPUTS,
+        unpack(hill_own_inputs),
     output:
         video=RESULTS / "figures" / "hill_stepping_video.mp4",
     log:

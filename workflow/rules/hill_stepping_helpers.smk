@@ -4,10 +4,18 @@ HILL = config["hill_stepping"]
 HILL_DIR = RESULTS / "hill_stepping"
 
 
-def hill_param_animals(animal=None):
-    """Animals whose parameters.tsv a job reads: the chapter-5 animals (for the means) and the animal."""
-    sims = simulation_animals()
-    return sims + ([animal] if animal and animal not in sims else [])
+def hill_own_model_inputs(animal):
+    """Inputs of the animal's individual model (hill_pipeline.own_model), its own files where it has them: a
+    chapter-5 animal's own_models.json; an animal without chapter-5 activation dynamics (no physiological
+    trials) its parameters.tsv (and the chapter-5 animals' where its fit lacks a parameter) and the pooled
+    population_models.json for the mean activation dynamics. So adding an animal reruns no other chapter-5
+    animal's individual-model runs (issue 16)."""
+    if animal in simulation_animals():
+        return {"own": str(SIM / animal / "own_models.json")}
+    return {
+        "params": [str(RESULTS / "fits" / a / FIT_PARAMETERS) for a in parameter_animals_of(animal)],
+        "population": str(SIM / "population_models.json"),
+    }
 
 
 def hill_figure_animal(*_):
@@ -21,14 +29,11 @@ def _hill_animal(wc):
     return getattr(wc, "animal", None) or hill_figure_animal()
 
 
-HILL_MODEL_INPUTS = dict(
-    manifest=lambda wc: manifest_of(_hill_animal(wc)),
-    params=lambda wc: [str(RESULTS / "fits" / a / FIT_PARAMETERS) for a in hill_param_animals(_hill_animal(wc))],
-    paradigms=per_simulation_animal(str(SIM / "{animal}" / "activation_paradigms.tsv")),
-)
+def hill_own_inputs(wildcards):
+    return {"manifest": manifest_of(_hill_animal(wildcards)), **hill_own_model_inputs(_hill_animal(wildcards))}
+
+
 HILL_MODEL_PARAMS = dict(
     animal=_hill_animal,
-    param_animals=lambda wc: hill_param_animals(_hill_animal(wc)),
-    sim_animals=simulation_animals,
     folder=lambda wc: str(RAW / _hill_animal(wc)),
 )

@@ -7,8 +7,7 @@ from insectmodel.logs import script_logging  # noqa: E402
 from insectmodel.stepping import hill_pipeline  # noqa: E402
 
 with script_logging(snakemake.log[0]) as log:
-    params = dict(zip(snakemake.params.param_animals, snakemake.input.params))
-    paradigms = dict(zip(snakemake.params.sim_animals, snakemake.input.paradigms))
-    n = hill_pipeline.video(snakemake.config, snakemake.params.animal, params, paradigms, snakemake.params.folder,
-                            snakemake.output.video, log=log)
+    animal = snakemake.params.animal
+    own, _source = hill_pipeline.own_model_from_inputs(animal, dict(snakemake.input.items()), log=log)
+    n = hill_pipeline.video(snakemake.config, animal, own, snakemake.params.folder, snakemake.output.video, log=log)
     log.info("wrote %s frames", n)

@@ -51,42 +51,55 @@ def read_tsv_or_empty(path) -> pd.DataFrame:
 # models
 
 
-def load_models(params_paths: dict[str, str], paradigm_paths: dict[str, str], log=None):
-    """Hill parameters of every animal in ``params_paths`` and activation dynamics of those in
-    ``paradigm_paths`` (the chapter-5 animals).  An animal without chapter-5 activation dynamics (no
-    physiological trials, e.g. J) gets the chapter-5 mean (rates averaged, configurations.mean_ad) and
-    is flagged.  Returns ({animal: MuscleModel}, {animal: ad_source}, chapter-5 animals)."""
-    from insectmodel.simulation.pipeline import activation_of, load_models_with_fallback
+def own_model(animal: str, own_models_path=None, params_paths: dict | None = None, population_models_path=None,
+              log=None) -> tuple[MuscleModel, str]:
+    """The animal's individual (muscle-specific) model, from its own files where it has them.
 
+    A chapter-5 animal: the muscle-specific model of its ``own_models.json`` (chapter 5: its own fit, a failed
+    parameter filled with the chapter-5 mean, its own activation dynamics), so that this job does not depend
+    on the other animals.  An animal without chapter-5 activation dynamics (no physiological trials, e.g. J):
+    its fit (``params_paths``: its own parameters.tsv, plus the chapter-5 animals' where its fit lacks a
+    parameter) with the mean activation dynamics of the chapter-5 animals (rates averaged, ``mean_ad``) of
+    the pooled ``population_models.json``, flagged.  Returns (model, ad_source)."""
+    from insectmodel.simulation.pipeline import load_models_with_fallback, read_models
+
+    if own_models_path is not None:
+        return read_models(own_models_path)["muscle_specific"], "own (chapter 5)"
+    if not params_paths or population_models_path is None:
+        raise ValueError(f"hill stepping: {animal} has no chapter-5 own models; its parameters.tsv and the pooled "
+                         "population_models.json are needed")
     hills, _subst = load_models_with_fallback(params_paths, log)
-    ads = {a: activation_of(p) for a, p in sorted(paradigm_paths.items())}
-    if not ads:
-        raise ValueError("hill stepping: no animal has chapter-5 activation dynamics")
-    ad_mean = mean_ad(list(ads.values()))
-    models, source = {}, {}
-    for a in sorted(hills):
-        if a in ads:
-            models[a], source[a] = MuscleModel(hills[a], ads[a]), "own (chapter 5)"
-        else:
-            models[a], source[a] = MuscleModel(hills[a], ad_mean), "chapter-5 mean (no physiological trials)"
-            if log:
-                log.warning("%s: no chapter-5 activation dynamics; using the mean of %s", a, ",".join(sorted(ads)))
-    return models, source, sorted(ads)
+    pop = read_models(population_models_path)
+    if not pop:
+        raise ValueError(f"hill stepping: {population_models_path} holds no chapter-5 animal (no activation dynamics)")
+    if log:
+        log.warning("%s: no chapter-5 activation dynamics; using the mean of %s", animal, ",".join(sorted(pop)))
+    return MuscleModel(hills[animal], mean_ad([m.ad for m in pop.values()])), "chapter-5 mean (no physiological trials)"
 
 
-def configurations(models: dict[str, MuscleModel], sim_animals: list[str], animal: str) -> dict[str, MuscleModel]:
-    """The chapter-5 configurations (Fig 5.1) of ``animal``; the means are over the chapter-5 animals."""
-    h_all = mean_hill([models[a].hill for a in sim_animals])
-    ad_all = mean_ad([models[a].ad for a in sim_animals])
-    if animal == POPULATION:
-        return {"all_averaged": MuscleModel(h_all, ad_all)}
-    m = models[animal]
-    return {
-        "muscle_specific": m,
-        "all_averaged": MuscleModel(h_all, ad_all),
-        "fmax_specific": MuscleModel(with_fmax(h_all, m.hill.Fmax), ad_all),
-        "fmax_averaged": MuscleModel(with_fmax(m.hill, h_all.Fmax), m.ad),
-    }
+def own_model_from_inputs(animal: str, inputs: dict, log=None) -> tuple[MuscleModel, str]:
+    """:func:`own_model` from a job's named inputs (workflow ``hill_own_model_inputs``): ``own`` (a chapter-5
+    animal's own_models.json), or ``params`` (parameters.tsv files, fits/<animal>/...) and ``population``."""
+    if inputs.get("own"):
+        return own_model(animal, own_models_path=inputs["own"])
+    params = inputs.get("params") or []
+    params = [params] if isinstance(params, (str, Path)) else list(params)
+    return own_model(animal, params_paths={Path(p).parent.name: str(p) for p in params},
+                     population_models_path=inputs.get("population"), log=log)
+
+
+def averaged_configurations(own: MuscleModel | None, population: dict[str, MuscleModel]) -> dict[str, MuscleModel]:
+    """The averaged chapter-5 configurations (Fig 5.1) of an animal whose individual model is ``own``; the
+    means are over the chapter-5 animals of ``population`` (population_models.json, sorted by animal).
+    ``own`` None: the all-averaged configuration only (the population row)."""
+    models = [population[a] for a in sorted(population)]
+    h_all = mean_hill([m.hill for m in models])
+    ad_all = mean_ad([m.ad for m in models])
+    out = {"all_averaged": MuscleModel(h_all, ad_all)}
+    if own is not None:
+        out["fmax_specific"] = MuscleModel(with_fmax(h_all, own.hill.Fmax), ad_all)
+        out["fmax_averaged"] = MuscleModel(with_fmax(own.hill, h_all.Fmax), own.ad)
+    return out
 
 
 def linear_extensor(condition: str, overrides: dict | None = None) -> tuple[MuscleSpec, float]:
@@ -257,10 +270,14 @@ def _run_cfg(section: dict, condition: str, duration_s: float, timestep_s: float
 # per animal
 
 
-def run_animal(config: dict, animal: str, params_paths: dict, paradigm_paths: dict, raw_folder, out: dict,
-               log=None) -> pd.DataFrame:
-    """runs.tsv (configuration x condition x dt), trajectory tsv of the individual model per condition,
-    robustness.tsv of the individual model; ``animal`` = POPULATION runs the all_averaged configuration."""
+OWN_CONFIGURATIONS = ("muscle_specific",)  # need the animal's own files only (hill_stepping_animal)
+
+
+def _run_rows(config: dict, animal: str, confs: dict[str, MuscleModel], ad_source: str, rest_len: float,
+              log=None, with_trajectory: bool = False):
+    """Runs of ``confs`` (configuration x condition x dt) in the stage's order (conditions, then
+    configurations as listed in the config); rows keyed by (condition, configuration), and the trajectory
+    tables of the trajectory configuration."""
     from insectmodel.simulation.pipeline import damping_of
     from insectmodel.simulation.pipeline import settings as sim_settings
 
@@ -269,15 +286,10 @@ def run_animal(config: dict, animal: str, params_paths: dict, paradigm_paths: di
     crit = section["criteria"]
     start_s = float(crit["analysis_start_s"])
     dur = float(hs["duration_s"])
-    models, ad_source, sim_animals = load_models(params_paths, paradigm_paths, log)
     damping = damping_of(sim_settings(config))
-    rest_len = rest_length_mm(config, raw_folder) if animal != POPULATION else float(
-        sim_settings(config)["default_rest_length_mm"])
-    confs = configurations(models, sim_animals, animal)
-    wanted = [c for c in hs["configurations"] if c in confs and (animal == POPULATION or c != "all_averaged")]
-    rows, traj = [], []
+    rows, traj = {}, []
     for cond in hs["conditions"]:
-        for conf in wanted:
+        for conf in (c for c in hs["configurations"] if c in confs):
             spec = extensor_spec(hs, cond, confs[conf], damping, rest_len, f"{animal}/{conf}", section.get("model"))
             full = conf in hs["half_dt_configurations"]
             dts = [None, float(section["timestep_s"]) / 2] if full else [None]
@@ -288,31 +300,91 @@ def run_animal(config: dict, animal: str, params_paths: dict, paradigm_paths: di
                 res = simulate.run(_run_cfg(section, cond, d_s, dt, spec))
                 row = dict(animal=animal, configuration=conf, condition=cond,
                            timestep_s=dt or float(section["timestep_s"]),
-                           ad_source=ad_source.get(animal, "chapter-5 mean"), tau_s=spec.tau_s,
+                           ad_source=ad_source, tau_s=spec.tau_s,
                            scaling=spec.scaling, Fmax_mN=spec.hill.Fmax,
                            rate_low_level_hz=float(spec.rate(hs["report_levels"][0])),
                            rate_high_level_hz=float(spec.rate(hs["report_levels"][1])),
                            saturation_level=spec.info["saturation_level"])
                 row["duration_s"] = d_s
                 row.update(run_summary(res, cond, d_s, start_s, crit_d))
-                rows.append(row)  # (CPU time only in the log: the table is byte-reproducible)
+                rows.setdefault((cond, conf), []).append(row)  # (CPU time only in the log: tables byte-reproducible)
                 if log:
                     log.info("%s %s %s dt=%s: %d cycles, period %.4f s, CV %.3g, %.1f CPU s", animal, conf, cond,
                              row["timestep_s"], row["cycles"], row["period_mean_s"], row["period_cv"],
                              time.process_time() - c0)
-                if dt is None and conf == hs["trajectory_configuration"] and out.get("trajectory"):
+                if with_trajectory and dt is None and conf == hs["trajectory_configuration"]:
                     tb = res.table[["time_s", "state", "ground_contact", "gamma_deg", "beta_deg", "alpha_deg",
                                     "tarsus_x_mm", "tarsus_y_mm", "tarsus_z_mm", *hill_extensor.HILL_COLUMNS]]
                     traj.append(tb.assign(condition=cond))
-    runs = pd.DataFrame(rows)
+    return rows, traj
+
+
+def _check_own_configurations(hs: dict) -> None:
+    if hs["trajectory_configuration"] not in OWN_CONFIGURATIONS:
+        raise ValueError(f"hill_stepping.trajectory_configuration must be one of {OWN_CONFIGURATIONS} (the per-animal "
+                         f"job that runs it reads the animal's own files only), got {hs['trajectory_configuration']!r}")
+
+
+def run_animal(config: dict, animal: str, own: MuscleModel, ad_source: str, raw_folder, out: dict,
+               log=None) -> pd.DataFrame:
+    """Per animal, own files only: the individual model (muscle_specific, also at dt/2) in every condition
+    -> ``out["runs"]`` (own_runs.tsv), its trajectories -> ``out["trajectory"]`` and its noise sweep ->
+    ``out["robustness"]``.  The averaged configurations: :func:`run_configurations`."""
+    hs = settings(config)
+    _check_own_configurations(hs)
+    rest_len = rest_length_mm(config, raw_folder)
+    confs = {c: own for c in OWN_CONFIGURATIONS}
+    rows, traj = _run_rows(config, animal, confs, ad_source, rest_len, log, with_trajectory=True)
+    runs = pd.DataFrame([r for rs in rows.values() for r in rs])
     write_tsv(runs, out["runs"])
-    if out.get("trajectory"):
-        write_tsv(pd.concat(traj, ignore_index=True) if traj else pd.DataFrame(), out["trajectory"])
-    if out.get("robustness"):
-        conf = hs["trajectory_configuration"]
-        rb = noise_sweep(hs, section, spec_of=lambda cond: extensor_spec(hs, cond, confs[conf], damping, rest_len,
-                                                                         f"{animal}/{conf}", section.get("model")))
-        write_tsv(rb.assign(animal=animal, configuration=conf), out["robustness"])
+    write_tsv(pd.concat(traj, ignore_index=True) if traj else pd.DataFrame(), out["trajectory"])
+    conf = hs["trajectory_configuration"]
+    section = config["stepping"]
+    from insectmodel.simulation.pipeline import damping_of
+    from insectmodel.simulation.pipeline import settings as sim_settings
+
+    damping = damping_of(sim_settings(config))
+    rb = noise_sweep(hs, section, spec_of=lambda cond: extensor_spec(hs, cond, own, damping, rest_len,
+                                                                     f"{animal}/{conf}", section.get("model")))
+    write_tsv(rb.assign(animal=animal, configuration=conf), out["robustness"])
+    return runs
+
+
+def run_configurations(config: dict, animal: str, own: MuscleModel, ad_source: str, population_models_path,
+                       raw_folder, own_runs_path, out_runs, log=None) -> pd.DataFrame:
+    """Per animal, after the pooled population_models.json: the averaged configurations (fmax_averaged,
+    fmax_specific) in every condition, merged with the animal's own runs (``own_runs_path``) into
+    ``out_runs`` (runs.tsv) in the stage's order.  Cheap next to :func:`run_animal`; reruns when an animal
+    joins the means."""
+    from insectmodel.simulation.pipeline import read_models
+
+    hs = settings(config)
+    pop = read_models(population_models_path)
+    confs = {c: m for c, m in averaged_configurations(own, pop).items() if c in ANIMAL_CONFIGURATIONS}
+    rows, _ = _run_rows(config, animal, confs, ad_source, rest_length_mm(config, raw_folder), log)
+    own_runs = read_tsv(own_runs_path)
+    parts = []
+    for cond in hs["conditions"]:
+        for conf in hs["configurations"]:
+            if conf in OWN_CONFIGURATIONS:
+                parts.append(own_runs[(own_runs.condition == cond) & (own_runs.configuration == conf)])
+            elif (cond, conf) in rows:
+                parts.append(pd.DataFrame(rows[(cond, conf)]))
+    runs = pd.concat(parts, ignore_index=True)[list(own_runs.columns)]
+    write_tsv(runs, out_runs)
+    return runs
+
+
+def run_population(config: dict, population_models_path, out: dict, log=None) -> pd.DataFrame:
+    """The all-averaged configuration (the 'population' rows), once."""
+    from insectmodel.simulation.pipeline import read_models
+    from insectmodel.simulation.pipeline import settings as sim_settings
+
+    conf = averaged_configurations(None, read_models(population_models_path))
+    rows, _ = _run_rows(config, POPULATION, conf, "chapter-5 mean", float(sim_settings(config)["default_rest_length_mm"]),
+                        log)
+    runs = pd.DataFrame([r for rs in rows.values() for r in rs])
+    write_tsv(runs, out["runs"])
     return runs
 
 
@@ -479,7 +551,7 @@ def write_info(path, **kw):
     Path(path).write_text(json.dumps(kw, indent=1, sort_keys=True) + "\n")
 
 
-def video(config: dict, animal: str, params_paths: dict, paradigm_paths: dict, raw_folder, out_mp4, log=None):
+def video(config: dict, animal: str, own: MuscleModel, raw_folder, out_mp4, log=None):
     """Video of the middle leg sideways driven by the animal's individual fitted extensor."""
     from insectmodel.simulation.pipeline import damping_of
     from insectmodel.simulation.pipeline import settings as sim_settings
@@ -487,10 +559,8 @@ def video(config: dict, animal: str, params_paths: dict, paradigm_paths: dict, r
 
     hs = settings(config)
     section = config["stepping"]
-    models, _, sim_animals = load_models(params_paths, paradigm_paths, log)
-    model = configurations(models, sim_animals, animal)["muscle_specific"]
     cond = "middle_sideways"
-    spec = extensor_spec(hs, cond, model, damping_of(sim_settings(config)), rest_length_mm(config, raw_folder),
+    spec = extensor_spec(hs, cond, own, damping_of(sim_settings(config)), rest_length_mm(config, raw_folder),
                          f"{animal}/muscle_specific", section.get("model"))
     v = section["video"]
     dur = float(hs["video"]["duration_s"])
