@@ -45,28 +45,6 @@ def test_compiled_equals_numpy_reference_on_real_physiological_trials(physiologi
     assert np.allclose(ref.result.length_mm[~iso], 0.0, atol=1e-12)
 
 
-def test_auto_engine_picks_by_batch_size_and_gives_the_same_bits(physiological_H):
-    from insectmodel.simulation.contraction import AUTO_NUMPY_FROM_ELEMENTS, Simulator, resolve_engine
-
-    assert resolve_engine("auto", AUTO_NUMPY_FROM_ELEMENTS - 1) == "compiled"
-    assert resolve_engine("auto", AUTO_NUMPY_FROM_ELEMENTS) == "numpy"
-    assert resolve_engine("compiled", 10**6) == "compiled" and resolve_engine("numpy", 1) == "numpy"
-    p = ModelParams.from_hill(HillParameters.from_table_4_1("H"))
-    big = Simulator(p.repeat(AUTO_NUMPY_FROM_ELEMENTS), pipeline.Damping(0.05, 0.2), 1.41, False, 0.0)
-    assert big.engine == "numpy" and Simulator(p, pipeline.Damping(0.05, 0.2), 1.41, False, 0.0).engine == "compiled"
-    # the default of the pipeline's batches is "auto": a batch on either side of the threshold equals both engines
-    trials, idx, s = physiological_H
-    for n_el in (len(idx), AUTO_NUMPY_FROM_ELEMENTS):
-        tri = np.resize(np.asarray(idx), n_el)
-        tau = np.linspace(0.01, 0.1, n_el)
-        sc = np.linspace(2.0, 8.0, n_el)
-        args = (trials, tri, p.repeat(n_el), tau, sc, pipeline.damping_of(s), 0.004)
-        auto = run_batch(*args)
-        for engine in ("numpy", "compiled"):
-            other = run_batch(*args, engine=engine)
-            np.testing.assert_allclose(auto.nrmsd, other.nrmsd, rtol=1e-9, atol=0)
-
-
 def test_compiled_engine_reports_non_convergence_like_the_reference():
     p = ModelParams.from_hill(HillParameters.from_table_4_1("A"))
     t = np.linspace(0.0, 0.01, 11)

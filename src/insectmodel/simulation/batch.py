@@ -29,7 +29,7 @@ class BatchResult:
 
 def run_batch(trials: list[SimTrial], trial_index: np.ndarray, params: ModelParams, tau_s: np.ndarray,
               scaling: np.ndarray, damping: Damping, dt_s: float, align_pulses: bool = True,
-              keep_result: bool = False, score: bool = True, engine: str = "auto") -> BatchResult:
+              keep_result: bool = False, score: bool = True, engine: str = "compiled") -> BatchResult:
     """Simulate element i = (trials[trial_index[i]], params[i], tau_s[i], scaling[i]);
     ``engine`` as in :func:`insectmodel.simulation.contraction.simulate`."""
     trial_index = np.asarray(trial_index, int)

@@ -33,12 +33,11 @@ Both start from the passive equilibrium at rest length (PE force = SE force, zer
 
 Engines
 -------
-``engine="compiled"`` runs the integration loop in machine code (:mod:`.kernels`, numba);
-``engine="numpy"`` runs the vectorised numpy loop (:meth:`Simulator._integrate`), the reference the
-compiled path is tested against (tests/test_simulation_compiled.py).  Both evaluate the same formulas
-(:mod:`insectmodel.muscle.formulas`) with the same stages and Newton rule and give the same bits.
-``engine="auto"`` (the default, used by the whole pipeline) picks the faster of the two by batch size
-(:func:`resolve_engine`).
+``engine="compiled"`` (the default, used by the whole pipeline) runs the integration loop in machine
+code (:mod:`.kernels`, numba); ``engine="numpy"`` runs the vectorised numpy loop
+(:meth:`Simulator._integrate`), the reference the compiled path is tested against
+(tests/test_simulation_compiled.py).  Both evaluate the same formulas
+(:mod:`insectmodel.muscle.formulas`) with the same stages and Newton rule.
 """
 
 from __future__ import annotations
@@ -54,22 +53,7 @@ GAMMA_SDIRK = 1.0 - 1.0 / np.sqrt(2.0)  # Alexander's L-stable SDIRK2
 MAX_NEWTON = 80
 BISECT_AFTER = 8
 NEWTON_TOL_MM = 1e-10
-ENGINES = ("auto", "compiled", "numpy")
-# "auto": the compiled loop for batches below this many elements, the numpy loop from it on. Both give the same
-# bits; on large batches the vectorised loop is faster, because the lock-step Newton (kept for bit-identity)
-# makes every element iterate as long as the slowest and numpy's per-element cost is then lower. Measured on
-# animal H's activation search (docs/simulation.md, "Compiled integrator"): 30 elements compiled 0.46 vs numpy
-# 2.99 CPU-s, 250 elements 1.78 vs 2.02, 810 elements 8.93 vs 4.14.
-AUTO_NUMPY_FROM_ELEMENTS = 500
-
-
-def resolve_engine(engine: str, n_elements: int) -> str:
-    """The loop that runs a batch of ``n_elements``: ``engine`` itself, or for "auto" the faster one."""
-    if engine not in ENGINES:
-        raise ValueError(f"unknown simulation engine {engine!r}; expected one of {ENGINES}")
-    if engine == "auto":
-        return "numpy" if n_elements >= AUTO_NUMPY_FROM_ELEMENTS else "compiled"
-    return engine
+ENGINES = ("compiled", "numpy")
 
 
 @dataclass
@@ -104,9 +88,11 @@ class Simulator:
     """Batched simulation of n elements (each with its own parameters, condition and activation)."""
 
     def __init__(self, params: ModelParams, damping: Damping, rest_length_mm, isotonic, counter_force_mN,
-                 engine: str = "auto"):
+                 engine: str = "compiled"):
+        if engine not in ENGINES:
+            raise ValueError(f"unknown simulation engine {engine!r}; expected one of {ENGINES}")
+        self.engine = engine
         n = params.size
-        self.engine = resolve_engine(engine, n)
         self.p = params
         self.c = Curves(params)
         self.d = damping
@@ -247,10 +233,9 @@ def stage_times(t_s: np.ndarray) -> np.ndarray:
 
 
 def simulate(params: ModelParams, damping: Damping, t_s: np.ndarray, act: np.ndarray, act_stage: np.ndarray,
-             rest_length_mm, isotonic=False, counter_force_mN=0.0, engine: str = "auto") -> SimulationResult:
+             rest_length_mm, isotonic=False, counter_force_mN=0.0, engine: str = "compiled") -> SimulationResult:
     """Simulate a batch on grid ``t_s``; activation at the grid points (n_el, n_t) and at the stage
-    times :func:`stage_times` (n_el, n_t - 1); ``engine``: "compiled" (numba), "numpy" (reference) or "auto"
-    (the default: by batch size, :func:`resolve_engine`)."""
+    times :func:`stage_times` (n_el, n_t - 1); ``engine``: "compiled" (numba) or "numpy" (reference)."""
     act = np.atleast_2d(np.asarray(act, float))
     act_stage = np.atleast_2d(np.asarray(act_stage, float))
     if act.shape[0] != params.size:
