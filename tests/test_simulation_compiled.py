@@ -136,11 +136,13 @@ def test_compiled_stage_velocity_equals_stage_model_on_every_lengthening_part():
 
 def test_kernels_cache_key_contains_the_formulas_source_hash():
     """numba's disk cache checks only the kernel's own file; the formulas' hash in each kernel's closure
-    makes a changed formula recompile the kernels that inline it."""
+    makes a changed formula (or a changed compiled where_ of insectmodel.jit) recompile the kernels that
+    inline it."""
     from insectmodel import jit
     from insectmodel.simulation import kernels
 
-    assert jit.FORMULAS_HASH == jit.source_hash(formulas)
+    assert jit.FORMULAS_HASH == jit.source_hash(formulas, jit)
+    assert jit.FORMULAS_HASH != jit.source_hash(formulas)
     for k in (kernels.stage_velocity, kernels.solve_stage, kernels.integrate):
         cells = [c.cell_contents for c in (k.py_func.__closure__ or ())]
         assert cells == [jit.FORMULAS_HASH]

@@ -9,16 +9,23 @@ kernels are therefore defined inside a factory and refer to :data:`FORMULAS_HASH
 :mod:`insectmodel.muscle.formulas`) as a closure variable, which numba hashes into the cache key, and
 to each other through module globals: a changed formula recompiles every kernel that inlines it.
 
+:func:`insectmodel.muscle.formulas.where_` (np.where in the formulas) is registered here as a plain
+selection on scalars: numba's np.where on scalars allocates a 0-d array per call, which made the kernels'
+Newton iterations allocation-bound (same bits either way; chapter-5 and virtual-lab kernels 2-5x faster).
+
 This module imports numba; the library imports it only where a compiled kernel runs.
 """
 
 from __future__ import annotations
 
 import hashlib
+import sys
 from pathlib import Path
 from types import ModuleType
 
-from numba import njit
+import numpy as np
+from numba import njit, types
+from numba.extending import overload
 
 from insectmodel.muscle import formulas as _f
 
@@ -31,7 +38,18 @@ def source_hash(*modules: ModuleType) -> str:
     return h.hexdigest()
 
 
-FORMULAS_HASH = source_hash(_f)
+@overload(_f.where_)
+def _where_scalar(condition, x, y):
+    """formulas.where_ in compiled code: a selection on scalars (np.where would allocate a 0-d array per
+    call), np.where on arrays."""
+    if all(isinstance(a, (types.Number, types.Boolean)) for a in (condition, x, y)):
+        def impl(condition, x, y):
+            return x if condition else y
+        return impl
+    return lambda condition, x, y: np.where(condition, x, y)
+
+
+FORMULAS_HASH = source_hash(_f, sys.modules[__name__])  # the formulas and the where_ overload above
 
 
 def _jit(fn):

@@ -1,7 +1,7 @@
 """The characteristic-curve formulas of chapter 3, written once for every code path.
 
 Each function here is one thesis equation, written with operations that work alike on Python floats,
-numpy arrays and inside numba-compiled code (``np.exp``, ``np.minimum``, ``np.where``, arithmetic).
+numpy arrays and inside numba-compiled code (``np.exp``, ``np.minimum``, :func:`where_`, arithmetic).
 Three users evaluate them:
 
 * the numpy curve objects of :mod:`insectmodel.muscle.curves` (fits, tables, figures, the numpy
@@ -12,7 +12,8 @@ Three users evaluate them:
 
 All constants are arguments (compiled code freezes module globals at compile time, so a constant
 read from thesis_reference.yaml must not be a global here), and no function here calls another one
-(a compiled function cannot call a plain one). This module does not import numba.
+(a compiled function cannot call a plain one), except :func:`where_`, which :mod:`insectmodel.jit`
+makes compilable (a plain selection on scalars there). This module does not import numba.
 
 The force-velocity branches are hyperbolae ``fv = c (1 + c) / (v / w + c) - c`` (eq 3.30 with
 (c, w) = (c_pos, vmax); eq 3.33 read as Hill's continuation with :func:`fv_lengthening_hyperbola` down
@@ -30,6 +31,12 @@ Units: mm, mN, s; ``v`` > 0 = CE shortening.
 from __future__ import annotations
 
 import numpy as np
+
+
+def where_(condition, x, y):
+    """np.where; inside compiled code on scalars a plain selection (insectmodel.jit registers it), so no
+    0-d array is allocated. The same bits either way: a selection does no arithmetic."""
+    return np.where(condition, x, y)
 
 TWO_PI = 2.0 * np.pi
 
@@ -80,14 +87,14 @@ def fl_shape(length_mm, freq_act, amplitude, zero_length_mm):
     ``L0 - 2 pi / freq < L < L0``, 0 outside."""
     phase = freq_act * (length_mm - zero_length_mm)  # = freq*L - (pi/2 + 2.7 freq) + pi/2, eq 3.29
     inside = (phase < 0.0) & (phase > -TWO_PI)
-    return np.where(inside, amplitude * (1.0 - np.cos(phase)) / 2.0, 0.0)  # eq 3.29
+    return where_(inside, amplitude * (1.0 - np.cos(phase)) / 2.0, 0.0)  # eq 3.29
 
 
 def fl_shape_slope(length_mm, freq_act, amplitude, zero_length_mm):
     """d(eq 3.29)/dL (1/mm): A_act freq sin(freq (L - L0)) / 2 on the hump, 0 outside."""
     phase = freq_act * (length_mm - zero_length_mm)
     inside = (phase < 0.0) & (phase > -TWO_PI)
-    return np.where(inside, 0.5 * amplitude * freq_act * np.sin(phase), 0.0)
+    return where_(inside, 0.5 * amplitude * freq_act * np.sin(phase), 0.0)
 
 
 def vmax_of_activation(act, vmax_inf, activation_constant):
@@ -130,7 +137,7 @@ def fv_lengthening(v, v0, c_neg, v_j, f_j, w, f_max):
     hyp = cl * (1.0 + cl) / (vh / v0 + cl) - cl  # eq 3.33 (Hill continuation)
     e = np.maximum(v_j - v, 0.0)
     sat = f_max - (f_max - f_j) * w / (w + e)  # saturating continuation beyond v_j
-    return np.where(v >= v_j, hyp, sat)
+    return where_(v >= v_j, hyp, sat)
 
 
 def fv_lengthening_velocity(f, v0, c_neg, v_j, f_j, w, f_max):
@@ -140,8 +147,8 @@ def fv_lengthening_velocity(f, v0, c_neg, v_j, f_j, w, f_max):
     cl = -c_neg
     u = cl * (1.0 + cl) / (f + cl) - cl  # eq 3.33 (Hill continuation) solved for v / v0
     v_sat = v_j - w * ((f_max - f_j) / (f_max - f) - 1.0)  # the saturating continuation solved for v
-    v = np.where(f <= f_j, u * v0, v_sat)
-    return np.where(f >= f_max, -np.inf, v)
+    v = where_(f <= f_j, u * v0, v_sat)
+    return where_(f >= f_max, -np.inf, v)
 
 
 def fv_lengthening_saturated_balance(P, T, dd, v_j, f_j, w, f_max):
@@ -154,7 +161,7 @@ def fv_lengthening_saturated_balance(P, T, dd, v_j, f_j, w, f_max):
     b = K + dd * w
     c0 = w * (K - P * D)
     sq = np.sqrt(np.maximum(b * b - 4.0 * dd * c0, 0.0))
-    e = np.maximum(np.where(b > 0, -2.0 * c0 / (b + sq), (sq - b) / (2.0 * dd)), 0.0)
+    e = np.maximum(where_(b > 0, -2.0 * c0 / (b + sq), (sq - b) / (2.0 * dd)), 0.0)
     den = w + e
     return v_j - e, f_max - D * w / den, -D * w / (den * den)
 
@@ -173,4 +180,4 @@ def hyperbola_balance_velocity(P, T, c, cw, dd):
     gamma = cw * (P - T)
     sq = np.sqrt(beta * beta + 4.0 * dd * gamma)
     q = -0.5 * (beta + np.copysign(sq, beta))
-    return np.where(beta > 0, -gamma / q, q / dd)
+    return where_(beta > 0, -gamma / q, q / dd)

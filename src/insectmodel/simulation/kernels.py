@@ -44,12 +44,12 @@ def _build(tag):
             v_s, fv_s, dfv_s = _j.fv_lengthening_saturated_balance(P, T, dd, v_j, f_j, w_j, f_max)
             dF_dv_s = P * dfv_s - dd
             dF_dL_s = Fmax * fl_L * fv_s + k2 * pf
-            return v_s, (kse + dF_dL_s) / -dF_dv_s  # (v_s is a float; v below a 0-d array)
+            return v_s, (kse + dF_dL_s) / -dF_dv_s
         den = v + cw
         tq = c1w / den
         dF_dv = -P * tq / den - dd
         dF_dL = Fmax * fl_L * (tq - c) + k2 * pf
-        return v[()], (kse + dF_dL) / -dF_dv
+        return v, (kse + dF_dL) / -dF_dv
 
     @njit(cache=True, error_model="numpy")
     def solve_stage_(base, hg, Y, F, row, Fmax, k1, k2, ks, c_pos, c_l, cw_l, c1w_l, v_j, f_j, w_j, f_max, rest,

@@ -28,7 +28,7 @@ def _build(tag):
         tag  # noqa: B018
         if v >= 0.0:
             return _j.fv_shortening(np.maximum(v, 0.0), np.maximum(vm, 1e-300), c_pos)  # eq 3.30
-        return _j.fv_lengthening(np.minimum(v, 0.0), v0, c_neg, v_j, f_j, w_j, f_max)[()]  # eq 3.33 (0-d -> float)
+        return _j.fv_lengthening(np.minimum(v, 0.0), v0, c_neg, v_j, f_j, w_j, f_max)  # eq 3.33
 
     @njit(cache=True, error_model="numpy")
     def lane_(t, L0, k_se, k1, k2, g_inf, gb, tb, Fmax, fl_rest, FL0, c_pos, v0, c_neg, v_j, f_j, w_j, f_max,
