@@ -139,3 +139,21 @@ def test_each_figure_writer_of_chapters_2_to_4_saves_at_print_resolution(tmp_pat
     review.fig_passive(animal, tmp_path / "fig_3_1.png")
     assert _dpi(tmp_path / "fig_3_1.png") >= PRINT_DPI - 0.5
     assert Image.open(tmp_path / "fig_3_1.png").size[0] >= 7 * PRINT_DPI
+
+
+def test_fig_4_3_is_byte_identical_whatever_the_string_hash_seed(tmp_path):
+    """The figure files are byte-reproducible: Fig 4.3 named its two extreme curves by iterating a set of animal
+    names, whose order follows the process's string-hash seed, and the two labels swapped places in the SVG."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import sys; from insectmodel.population import figures as FG; from insectmodel.reference import table_4_1; "
+            "FG.fig_4_3(table_4_1(), sys.argv[1])")
+    svgs = set()
+    for seed in ("0", "7", "1"):  # 0 and 7 put the two labels in opposite orders before the fix (CPython 3.11)
+        out = tmp_path / seed / "fig_4_3.png"
+        out.parent.mkdir()
+        subprocess.run([sys.executable, "-c", code, str(out)], check=True, env={**os.environ, "PYTHONHASHSEED": seed})
+        svgs.add(out.with_suffix(".svg").read_bytes())
+    assert len(svgs) == 1

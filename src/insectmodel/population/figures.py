@@ -473,7 +473,8 @@ def fig_4_3(m, path):
     failed = [an for an in m.index if an not in half]
     # the thesis names the two extreme curves in a ('G' and 'B': earliest and latest half-maximal force) and
     # marks the outlying bottom curve in b with an asterisk (muscle J); here the same roles, computed
-    for an in {min(half, key=half.get), max(half, key=half.get)} if half else ():
+    # sorted: a set of names iterates in the process's string-hash order, which moved the two labels in the SVG
+    for an in sorted({min(half, key=half.get), max(half, key=half.get)}) if half else ():
         axes[0].annotate(an, (half[an], 0.5), xytext=(-10 if half[an] == min(half.values()) else 6, 4),
                          textcoords="offset points", fontsize=8, color=col[an], fontweight="bold")
     if fmax:
