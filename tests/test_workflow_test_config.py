@@ -1,10 +1,9 @@
 """The `.test` configuration: the whole workflow on two small virtual-lab animals, and what a finished run must
-keep: every rule ran with its benchmark record, a copy of the finished run elsewhere is complete (dry run: nothing
+keep: every rule ran and logged its resources, a copy of the finished run elsewhere is complete (dry run: nothing
 to do), `snakemake --report` builds, and every PNG has its SVG twin."""
 
 from __future__ import annotations
 
-import csv
 import os
 import shutil
 import subprocess
@@ -58,20 +57,20 @@ OPT_IN_PREFIXES = ("population_study",)
 
 
 @pytest.mark.slow
-def test_every_rule_ran_and_left_a_benchmark_record(finished_run):
-    missing, records = [], {}
-    for rule in sorted(r for r in rules_of_workflow() if not r.startswith(OPT_IN_PREFIXES)):
-        files = sorted((finished_run / "logs" / "benchmark").glob(f"{rule}.tsv")) + sorted(
-            (finished_run / "logs" / "benchmark" / rule).glob("*.tsv"))
-        if not files:
-            missing.append(rule)
-            continue
-        with open(files[0]) as fh:
-            row = next(csv.DictReader(fh, delimiter="\t"))
-        records[rule] = row
-    assert not missing, f"rules without a benchmark record after the whole .test run: {missing}"
-    for rule, row in records.items():
-        assert float(row["s"]) > 0 and float(row["max_rss"]) > 0, (rule, row)
+def test_every_rule_ran_and_logged_its_resources(finished_run):
+    """Every job's log ends with its measured resources (insectmodel.logs.script_logging), the record the SLURM
+    profile's requests are measured from (benchmarks/measure_rule_resources.py). The rules write no Snakemake
+    benchmark: record (its psutil sampling thread cost CPU in the Snakemake process, issue 16)."""
+    from insectmodel.cluster import read_job_records
+
+    jobs = read_job_records(finished_run)
+    rules = sorted(r for r in rules_of_workflow() if not r.startswith(OPT_IN_PREFIXES))
+    missing = sorted(set(rules) - set(jobs["rule"]))
+    assert not missing, f"rules without a finished job after the whole .test run: {missing}"
+    unmeasured = jobs[jobs["rule"].isin(rules) & ~(jobs["cpu_s"] > 0)]
+    assert unmeasured.empty, f"job logs without a resources line: {unmeasured[['rule', 'log']].values.tolist()}"
+    assert (jobs.loc[jobs["rule"].isin(rules), "rss_mib"] > 0).all()
+    assert not (finished_run / "logs" / "benchmark").exists()
 
 
 @pytest.mark.slow
@@ -202,5 +201,5 @@ def test_a_library_change_reruns_the_jobs_that_run_it_and_only_those(finished_ru
 @pytest.mark.slow
 def test_the_default_run_does_not_make_the_opt_in_population_study(finished_run):
     assert not (finished_run / "results" / "population_study").exists()
-    assert not list((finished_run / "logs" / "benchmark").glob("population_study*"))
+    assert not list((finished_run / "logs").glob("population_study*"))
     assert "Population study (opt-in" not in (finished_run / "reports" / "index.html").read_text()

@@ -16,13 +16,11 @@ rule extract_animal:
         vector=[str(RESULTS / "extraction" / "{animal}" / f"{p}.svg") for p in EXTRACTION_PLOTS],
     log:
         "logs/extraction/{animal}.log",
-    benchmark:
-        "logs/benchmark/extract_animal/{animal}.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("extract_animal.py"),  # its library code (common.smk)

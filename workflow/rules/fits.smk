@@ -20,13 +20,11 @@ checkpoint fit_animal:
         intermediate=RESULTS / "fits" / "{animal}" / "intermediate.tsv",
     log:
         "logs/fits/{animal}.log",
-    benchmark:
-        "logs/benchmark/fit_animal/{animal}.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("fit_animal.py"),  # its library code (common.smk)
@@ -46,13 +44,11 @@ rule fit_animal_corrected:
         corrections=RESULTS / "fits" / "{animal}" / "corrections.tsv",
     log:
         "logs/fits/{animal}_corrected.log",
-    benchmark:
-        "logs/benchmark/fit_animal_corrected/{animal}.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("fit_animal_corrected.py"),  # its library code (common.smk)

@@ -18,8 +18,6 @@ rule hill_stepping_animal:
         robustness=HILL_DIR / "{animal}" / "robustness.tsv",
     log:
         "logs/hill_stepping/{animal}.log",
-    benchmark:
-        "logs/benchmark/hill_stepping_animal/{animal}.tsv"
     conda:
         ENV
     threads: 1
@@ -44,8 +42,6 @@ rule hill_stepping_configurations:
         runs=HILL_DIR / "{animal}" / "runs.tsv",
     log:
         "logs/hill_stepping/{animal}_configurations.log",
-    benchmark:
-        "logs/benchmark/hill_stepping_configurations/{animal}.tsv"
     conda:
         ENV
     threads: 1
@@ -66,8 +62,6 @@ rule hill_stepping_population:
         runs=HILL_DIR / "population" / "runs.tsv",
     log:
         "logs/hill_stepping/population.log",
-    benchmark:
-        "logs/benchmark/hill_stepping_population.tsv"
     conda:
         ENV
     threads: 1
@@ -87,8 +81,6 @@ rule hill_stepping_linear:
         robustness=HILL_DIR / "linear" / "robustness.tsv",
     log:
         "logs/hill_stepping/linear.log",
-    benchmark:
-        "logs/benchmark/hill_stepping_linear.tsv"
     conda:
         ENV
     threads: 1
@@ -130,8 +122,6 @@ rule hill_stepping_summary:
         **{k: str(v) for k, v in HILL_OUT.items()},
     log:
         "logs/hill_stepping/summary.log",
-    benchmark:
-        "logs/benchmark/hill_stepping_summary.tsv"
     conda:
         ENV
     threads: 1
@@ -155,8 +145,6 @@ rule hill_stepping_video:
         video=RESULTS / "figures" / "hill_stepping_video.mp4",
     log:
         "logs/hill_stepping/video.log",
-    benchmark:
-        "logs/benchmark/hill_stepping_video.tsv"
     conda:
         ENV
     threads: 1

@@ -11,8 +11,6 @@ rule kinetics_animal:
         table=RESULTS / "kinetics" / "{animal}" / "kinetics.tsv",
     log:
         "logs/kinetics/{animal}.log",
-    benchmark:
-        "logs/benchmark/kinetics_animal/{animal}.tsv"
     conda:
         ENV
     threads: 1

@@ -31,13 +31,11 @@ rule population_tables:
         animals=RESULTS / "tables" / "population_animals.tsv",
     log:
         "logs/population/tables.log",
-    benchmark:
-        "logs/benchmark/population_tables.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("population_tables.py"),  # its library code (common.smk)
@@ -56,13 +54,11 @@ rule chapter_3_figures:
         **_fig_outputs(FIGS_3, 3),
     log:
         "logs/population/chapter_3_figures.log",
-    benchmark:
-        "logs/benchmark/chapter_3_figures.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("chapter_3_figures.py"),  # its library code (common.smk)
@@ -79,13 +75,11 @@ rule chapter_4_figures:
         **_fig_outputs(FIGS_4, 4),
     log:
         "logs/population/chapter_4_figures.log",
-    benchmark:
-        "logs/benchmark/chapter_4_figures.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("chapter_4_figures.py"),  # its library code (common.smk)
@@ -115,13 +109,11 @@ rule ideal_fit_animal:
         quality=RESULTS / "ideal" / "{animal}" / "quality.tsv",
     log:
         "logs/population/ideal_fit_{animal}.log",
-    benchmark:
-        "logs/benchmark/ideal_fit_animal/{animal}.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("ideal_fit_animal.py"),  # its library code (common.smk)
@@ -144,13 +136,11 @@ rule recovery_table:
         spearman=RESULTS / "tables" / "spearman_recovery.tsv",
     log:
         "logs/population/recovery.log",
-    benchmark:
-        "logs/benchmark/recovery_table.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("recovery_table.py"),  # its library code (common.smk)

@@ -18,8 +18,6 @@ rule population_study_model:
         pairs=PSD / "summary" / "model_pairs.tsv",
     log:
         "logs/population_study/model.log",
-    benchmark:
-        "logs/benchmark/population_study_model.tsv"
     conda:
         ENV
     threads: 1
@@ -43,8 +41,6 @@ rule population_study_draw:
         population=PSD / "rep_{rep}" / "ground_truth" / "population.tsv",
     log:
         "logs/population_study/draw_{rep}.log",
-    benchmark:
-        "logs/benchmark/population_study_draw/{rep}.tsv"
     conda:
         ENV
     threads: 1
@@ -68,8 +64,6 @@ rule population_study_virtual_lab:
         directory(PSD / "rep_{rep}" / "raw_data" / "{animal}"),
     log:
         "logs/population_study/{rep}/virtual_lab_{animal}.log",
-    benchmark:
-        "logs/benchmark/population_study_virtual_lab/{rep}_{animal}.tsv"
     conda:
         ENV
     threads: 1
@@ -96,8 +90,6 @@ rule population_study_fit:
         status=PSD / "rep_{rep}" / "fits" / "{animal}" / "status.json",
     log:
         "logs/population_study/{rep}/fit_{animal}.log",
-    benchmark:
-        "logs/benchmark/population_study_fit/{rep}_{animal}.tsv"
     conda:
         ENV
     threads: 1
@@ -119,8 +111,6 @@ rule population_study_gather_fits:
         fits=PSD / "rep_{rep}" / "fits.tsv",
     log:
         "logs/population_study/{rep}/gather_fits.log",
-    benchmark:
-        "logs/benchmark/population_study_gather_fits/{rep}.tsv"
     conda:
         ENV
     threads: 1
@@ -146,8 +136,6 @@ rule population_study_activation:
         status=PSD / "rep_{rep}" / "chapter_5" / "{animal}" / "status.json",
     log:
         "logs/population_study/{rep}/activation_{animal}.log",
-    benchmark:
-        "logs/benchmark/population_study_activation/{rep}_{animal}.tsv"
     conda:
         ENV
     threads: 1
@@ -170,8 +158,6 @@ rule population_study_gather_activation:
         activation=PSD / "rep_{rep}" / "activation.tsv",
     log:
         "logs/population_study/{rep}/gather_activation.log",
-    benchmark:
-        "logs/benchmark/population_study_gather_activation/{rep}.tsv"
     conda:
         ENV
     threads: 1
@@ -195,8 +181,6 @@ rule population_study_models:
         nrmsd=PSD / "rep_{rep}" / "chapter_5" / "{animal}" / "nrmsd.tsv",
     log:
         "logs/population_study/{rep}/models_{animal}.log",
-    benchmark:
-        "logs/benchmark/population_study_models/{rep}_{animal}.tsv"
     conda:
         ENV
     threads: 1
@@ -227,8 +211,6 @@ rule population_study_summary:
         figure_svg=str(PSD / "summary" / "power.svg"),
     log:
         "logs/population_study/summary.log",
-    benchmark:
-        "logs/benchmark/population_study_summary.tsv"
     conda:
         ENV
     threads: 1

@@ -21,8 +21,6 @@ rule chapter_5_printed_numbers:
         **{k: str(v) for k, v in PRINTED.items()},
     log:
         "logs/printed_numbers/chapter_5.log",
-    benchmark:
-        "logs/benchmark/chapter_5_printed_numbers.tsv"
     conda:
         ENV
     threads: 1
@@ -42,8 +40,6 @@ rule power_law_fig_4_7:
         RESULTS / "tables" / "power_law_fig_4_7.tsv",
     log:
         "logs/printed_numbers/fig_4_7.log",
-    benchmark:
-        "logs/benchmark/power_law_fig_4_7.tsv"
     conda:
         ENV
     threads: 1

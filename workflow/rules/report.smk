@@ -21,13 +21,11 @@ rule report_schematics:
         **{f"{key}_svg": str(RESULTS / "figures" / f"{key}.svg") for key in REPORT_SCHEMATICS},
     log:
         "logs/report/schematics.log",
-    benchmark:
-        "logs/benchmark/report_schematics.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("report_schematics.py"),  # its library code (common.smk)
@@ -42,13 +40,11 @@ rule report_animal_traces:
         directory(RESULTS / "report" / "{animal}" / "raw_traces"),
     log:
         "logs/report/{animal}_traces.log",
-    benchmark:
-        "logs/benchmark/report_animal_traces/{animal}.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("report_animal_traces.py"),  # its library code (common.smk)
@@ -66,13 +62,11 @@ rule report_animal_page:
         assets=directory(REPORTS / "animals" / "{animal}_files"),
     log:
         "logs/report/{animal}_page.log",
-    benchmark:
-        "logs/benchmark/report_animal_page/{animal}.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("report_animal_page.py"),  # its library code (common.smk)
@@ -93,13 +87,11 @@ rule report_index:
         assets=directory(REPORTS / "assets"),
     log:
         "logs/report/index.log",
-    benchmark:
-        "logs/benchmark/report_index.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("report_index.py"),  # its library code (common.smk)

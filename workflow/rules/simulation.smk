@@ -30,13 +30,11 @@ rule simulation_activation:
         paradigms=SIM / "{animal}" / "activation_paradigms.tsv",
     log:
         "logs/simulation/{animal}_activation.log",
-    benchmark:
-        "logs/benchmark/simulation_activation/{animal}.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("simulation_activation.py"),  # its library code (common.smk)
@@ -58,13 +56,11 @@ rule simulation_own_models:
         own=SIM / "{animal}" / "own_models.json",
     log:
         "logs/simulation/{animal}_own_models.log",
-    benchmark:
-        "logs/benchmark/simulation_own_models/{animal}.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # .test run: 262 MB peak RSS (logs/benchmark); re-measure on a full run
+        mem_mb=500,  # .test run: 262 MB peak RSS (job log); the SLURM profile has the full run's
         runtime=2,
     params:
         code=code_version("simulation_own_models.py"),  # its library code (common.smk)
@@ -81,8 +77,6 @@ rule simulation_population_models:
         SIM / "population_models.json",
     log:
         "logs/simulation/population_models.log",
-    benchmark:
-        "logs/benchmark/simulation_population_models.tsv"
     conda:
         ENV
     threads: 1
@@ -106,13 +100,11 @@ rule simulation_models:
         traces=SIM / "{animal}" / "traces.tsv",
     log:
         "logs/simulation/{animal}_models.log",
-    benchmark:
-        "logs/benchmark/simulation_models/{animal}.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("simulation_models.py"),  # its library code (common.smk)
@@ -156,13 +148,11 @@ rule simulation_summary:
         **{f"{k}_svg": str(v.with_suffix(".svg")) for k, v in SIM_SUMMARY_FIGS.items()},
     log:
         "logs/simulation/summary.log",
-    benchmark:
-        "logs/benchmark/simulation_summary.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("simulation_summary.py"),  # its library code (common.smk)

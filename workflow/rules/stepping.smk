@@ -35,13 +35,11 @@ rule stepping_run:
         info=STEP_DIR / "{condition}" / "run_info.json",
     log:
         "logs/stepping/{condition}_run.log",
-    benchmark:
-        "logs/benchmark/stepping_run/{condition}.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("stepping_run.py"),  # its library code (common.smk)
@@ -57,13 +55,11 @@ rule stepping_run_half_dt:
         info=STEP_DIR / "{condition}" / "half_dt_run_info.json",
     log:
         "logs/stepping/{condition}_run_half_dt.log",
-    benchmark:
-        "logs/benchmark/stepping_run_half_dt/{condition}.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("stepping_run.py"),  # its library code (common.smk)
@@ -79,13 +75,11 @@ rule stepping_run_quarter_dt:
         info=STEP_DIR / "{condition}" / "quarter_dt_run_info.json",
     log:
         "logs/stepping/{condition}_run_quarter_dt.log",
-    benchmark:
-        "logs/benchmark/stepping_run_quarter_dt/{condition}.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("stepping_run.py"),  # its library code (common.smk)
@@ -112,15 +106,13 @@ rule stepping_figure:
         svg=RESULTS / "figures" / "{fig}.svg",
     log:
         "logs/stepping/{fig}.log",
-    benchmark:
-        "logs/benchmark/stepping_figure/{fig}.tsv"
     wildcard_constraints:
         fig="fig_2_[2-5]",
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("stepping_figure.py"),  # its library code (common.smk)
@@ -142,15 +134,13 @@ rule stepping_state_table:
         ),
     log:
         "logs/stepping/{table}.log",
-    benchmark:
-        "logs/benchmark/stepping_state_table/{table}.tsv"
     wildcard_constraints:
         table="table_2_(6|8|10|12)",
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("stepping_state_table.py"),  # its library code (common.smk)
@@ -169,13 +159,11 @@ rule stepping_table_2_1:
         ),
     log:
         "logs/stepping/table_2_1.log",
-    benchmark:
-        "logs/benchmark/stepping_table_2_1.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("stepping_table_2_1.py"),  # its library code (common.smk)
@@ -203,13 +191,11 @@ rule stepping_summary:
         ),
     log:
         "logs/stepping/summary.log",
-    benchmark:
-        "logs/benchmark/stepping_summary.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("stepping_summary.py"),  # its library code (common.smk)
@@ -237,13 +223,11 @@ rule stepping_robustness:
         figure_svg=RESULTS / "figures" / "stepping_robustness.svg",
     log:
         "logs/stepping/robustness.log",
-    benchmark:
-        "logs/benchmark/stepping_robustness.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=5,
     params:
         code=code_version("stepping_robustness.py"),  # its library code (common.smk)
@@ -270,8 +254,6 @@ rule stepping_working_point:
         ),
     log:
         "logs/stepping/working_point.log",
-    benchmark:
-        "logs/benchmark/stepping_working_point.tsv"
     conda:
         ENV
     threads: 1
@@ -295,13 +277,11 @@ rule stepping_video:
         ),
     log:
         "logs/stepping/{condition}_video.log",
-    benchmark:
-        "logs/benchmark/stepping_video/{condition}.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("stepping_video.py"),  # its library code (common.smk)

@@ -11,13 +11,11 @@ checkpoint validate_animal:
         manifest=MANIFEST,
     log:
         "logs/validate/{animal}.log",
-    benchmark:
-        "logs/benchmark/validate_animal/{animal}.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("validate_animal.py"),  # its library code (common.smk)
@@ -33,13 +31,11 @@ rule validation_summary:
         RESULTS / "validation" / "summary.tsv",
     log:
         "logs/validate/summary.log",
-    benchmark:
-        "logs/benchmark/validation_summary.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("validation_summary.py"),  # its library code (common.smk)

@@ -48,13 +48,11 @@ rule virtual_lab_review:
         + [str(RESULTS / "virtual_lab" / "review" / f"{p}.svg") for p in VL_PROTOCOLS],
     log:
         "logs/virtual_lab/review.log",
-    benchmark:
-        "logs/benchmark/virtual_lab_review.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=500,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=500,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("virtual_lab_review.py"),  # its library code (common.smk)
@@ -73,13 +71,11 @@ rule virtual_lab_ideal_animal:
         directory(RESULTS / "virtual_lab" / "ideal" / "{animal}"),
     log:
         "logs/virtual_lab/ideal_{animal}.log",
-    benchmark:
-        "logs/benchmark/virtual_lab_ideal_animal/{animal}.tsv"
     conda:
         ENV
     threads: 1
     resources:
-        mem_mb=600,  # measured: benchmarks/job_resources.py, docs/development.md
+        mem_mb=600,  # measured: benchmarks/measure_rule_resources.py, docs/development.md
         runtime=2,
     params:
         code=code_version("virtual_lab_ideal.py"),  # its library code (common.smk)
