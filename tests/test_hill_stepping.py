@@ -156,6 +156,7 @@ def test_activation_delays_of_a_first_order_lag():
 
 
 def test_animal_without_chapter5_dynamics_gets_the_mean_and_is_flagged(tmp_path):
+    from insectmodel.simulation.configurations import averaged_configurations
     from insectmodel.simulation.pipeline import write_models, write_population_models
 
     rows = {}
@@ -183,9 +184,10 @@ def test_animal_without_chapter5_dynamics_gets_the_mean_and_is_flagged(tmp_path)
     assert j.ad.tau_it_s == pytest.approx(1 / np.mean([1 / 0.05, 1 / 0.025]))  # rates averaged
     with pytest.raises(ValueError, match="population_models.json"):
         hill_pipeline.own_model_from_inputs("J", {"params": [rows["J"]]})
-    conf = hill_pipeline.averaged_configurations(j, pop)
+    conf = averaged_configurations(j, pop)
     assert conf["fmax_specific"].hill.Fmax == pytest.approx(j.hill.Fmax)
-    assert conf["fmax_specific"].hill.k1 == pytest.approx((pop["A"].hill.k1 + pop["B"].hill.k1) / 2)  # the rest averaged
+    # the rest averaged
+    assert conf["fmax_specific"].hill.k1 == pytest.approx((pop["A"].hill.k1 + pop["B"].hill.k1) / 2)
     assert conf["fmax_averaged"].hill.Fmax == pytest.approx((pop["A"].hill.Fmax + pop["B"].hill.Fmax) / 2)
     assert conf["fmax_averaged"].ad == j.ad
-    assert set(hill_pipeline.averaged_configurations(None, pop)) == {"all_averaged"}
+    assert set(averaged_configurations(None, pop)) == {"all_averaged"}

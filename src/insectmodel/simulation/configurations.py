@@ -90,20 +90,26 @@ def with_fmax(h: HillParameters, fmax: float) -> HillParameters:
     return HillParameters(**d)
 
 
+def averaged_configurations(m: MuscleModel | None, population: dict[str, MuscleModel]) -> dict[str, MuscleModel]:
+    """The averaged configurations (Fig 5.1) of a muscle whose own model is ``m``, the means taken over the
+    muscles of ``population`` (sorted by name; ``m`` need not be one of them). ``m`` None: all_averaged only."""
+    names = sorted(population)
+    h_all = mean_hill([population[a].hill for a in names])
+    ad_all = mean_ad([population[a].ad for a in names])
+    out = {"all_averaged": MuscleModel(h_all, ad_all)}
+    if m is not None:
+        out["fmax_specific"] = MuscleModel(with_fmax(h_all, m.hill.Fmax), ad_all)
+        out["fmax_averaged"] = MuscleModel(with_fmax(m.hill, h_all.Fmax), m.ad)
+    return out
+
+
 def configuration_models(own: dict[str, MuscleModel], animal: str, include_loo: bool = True) -> dict[str, MuscleModel]:
     """The model of ``animal`` in every configuration, given all muscles' own models."""
     if animal not in own:
         raise KeyError(f"no model for animal {animal!r}")
     names = sorted(own)
     m = own[animal]
-    h_all = mean_hill([own[a].hill for a in names])
-    ad_all = mean_ad([own[a].ad for a in names])
-    out = {
-        "muscle_specific": m,
-        "all_averaged": MuscleModel(h_all, ad_all),
-        "fmax_specific": MuscleModel(with_fmax(h_all, m.hill.Fmax), ad_all),
-        "fmax_averaged": MuscleModel(with_fmax(m.hill, h_all.Fmax), m.ad),
-    }
+    out = {"muscle_specific": m, **averaged_configurations(m, own)}
     others = [a for a in names if a != animal]
     if include_loo and others:
         h_o = mean_hill([own[a].hill for a in others])

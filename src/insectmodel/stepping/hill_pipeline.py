@@ -18,8 +18,7 @@ import numpy as np
 import pandas as pd
 
 from insectmodel.muscle import HillParameters
-from insectmodel.simulation.configurations import (ActivationDynamics, MuscleModel, mean_ad, mean_hill,
-                                                   with_fmax)
+from insectmodel.simulation.configurations import ActivationDynamics, MuscleModel, averaged_configurations, mean_ad
 from insectmodel.simulation.model import Damping
 from insectmodel.stepping import analysis, body, hill_extensor, robustness, simulate
 from insectmodel.stepping.muscles import MuscleSpec, muscle_specs
@@ -86,20 +85,6 @@ def own_model_from_inputs(animal: str, inputs: dict, log=None) -> tuple[MuscleMo
     params = [params] if isinstance(params, (str, Path)) else list(params)
     return own_model(animal, params_paths={Path(p).parent.name: str(p) for p in params},
                      population_models_path=inputs.get("population"), log=log)
-
-
-def averaged_configurations(own: MuscleModel | None, population: dict[str, MuscleModel]) -> dict[str, MuscleModel]:
-    """The averaged chapter-5 configurations (Fig 5.1) of an animal whose individual model is ``own``; the
-    means are over the chapter-5 animals of ``population`` (population_models.json, sorted by animal).
-    ``own`` None: the all-averaged configuration only (the population row)."""
-    models = [population[a] for a in sorted(population)]
-    h_all = mean_hill([m.hill for m in models])
-    ad_all = mean_ad([m.ad for m in models])
-    out = {"all_averaged": MuscleModel(h_all, ad_all)}
-    if own is not None:
-        out["fmax_specific"] = MuscleModel(with_fmax(h_all, own.hill.Fmax), ad_all)
-        out["fmax_averaged"] = MuscleModel(with_fmax(own.hill, h_all.Fmax), own.ad)
-    return out
 
 
 def linear_extensor(condition: str, overrides: dict | None = None) -> tuple[MuscleSpec, float]:
@@ -330,6 +315,9 @@ def run_animal(config: dict, animal: str, own: MuscleModel, ad_source: str, raw_
     """Per animal, own files only: the individual model (muscle_specific, also at dt/2) in every condition
     -> ``out["runs"]`` (own_runs.tsv), its trajectories -> ``out["trajectory"]`` and its noise sweep ->
     ``out["robustness"]``.  The averaged configurations: :func:`run_configurations`."""
+    from insectmodel.simulation.pipeline import damping_of
+    from insectmodel.simulation.pipeline import settings as sim_settings
+
     hs = settings(config)
     _check_own_configurations(hs)
     rest_len = rest_length_mm(config, raw_folder)
@@ -340,9 +328,6 @@ def run_animal(config: dict, animal: str, own: MuscleModel, ad_source: str, raw_
     write_tsv(pd.concat(traj, ignore_index=True) if traj else pd.DataFrame(), out["trajectory"])
     conf = hs["trajectory_configuration"]
     section = config["stepping"]
-    from insectmodel.simulation.pipeline import damping_of
-    from insectmodel.simulation.pipeline import settings as sim_settings
-
     damping = damping_of(sim_settings(config))
     rb = noise_sweep(hs, section, spec_of=lambda cond: extensor_spec(hs, cond, own, damping, rest_len,
                                                                      f"{animal}/{conf}", section.get("model")))
@@ -381,8 +366,8 @@ def run_population(config: dict, population_models_path, out: dict, log=None) ->
     from insectmodel.simulation.pipeline import settings as sim_settings
 
     conf = averaged_configurations(None, read_models(population_models_path))
-    rows, _ = _run_rows(config, POPULATION, conf, "chapter-5 mean", float(sim_settings(config)["default_rest_length_mm"]),
-                        log)
+    rest_len = float(sim_settings(config)["default_rest_length_mm"])
+    rows, _ = _run_rows(config, POPULATION, conf, "chapter-5 mean", rest_len, log)
     runs = pd.DataFrame([r for rs in rows.values() for r in rs])
     write_tsv(runs, out["runs"])
     return runs
