@@ -117,7 +117,24 @@ COMPILE = textwrap.dedent('''
     st = load_settings()
     simulate_session(make_animal("A", 101, st), 101, noise=False, settings=st, trial_filter=["isometric_twitch"])
     t3 = time.process_time()
-    print(f"compile: chapter-5 kernels {t2 - t1:.1f} CPU-s, virtual-lab kernels {t3 - t2:.1f} CPU-s "
+    t_step = float("nan")
+    try:
+        from insectmodel.stepping import loop_kernel  # noqa: F401  (issue 16: the compiled stepping loop)
+    except ImportError:
+        pass
+    else:
+        from insectmodel.stepping import simulate
+        spec = {"geometry": {"moment_arm_mm": 0.4, "reference_angle_deg": 90.0}, "activation_paradigm": "IT_phys",
+                "rate_cap_hz": 200.0, "max_level": 4.0}
+        from insectmodel.simulation.configurations import ActivationDynamics, MuscleModel
+        from insectmodel.simulation.model import Damping
+        from insectmodel.stepping import hill_pipeline
+        ext = hill_pipeline.extensor_spec(spec, "middle_sideways", MuscleModel(HillParameters.from_table_4_1("A"),
+                                          ActivationDynamics(0.03, 6, 0.03, 6)), Damping(0.05, 0.2), 1.41, "A")
+        simulate.run(simulate.RunConfig("middle_sideways", duration_s=0.01, extensor=ext))
+        t_step = time.process_time() - t3
+    print(f"compile: chapter-5 kernels {t2 - t1:.1f} CPU-s, virtual-lab kernels {t3 - t2:.1f} CPU-s, "
+          f"stepping loop and Hill extensor {t_step:.1f} CPU-s "
           f"(imports {t_imp:.1f} CPU-s); a process with a warm cache loads them in well under a second")
 ''')
 

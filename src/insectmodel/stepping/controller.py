@@ -255,27 +255,70 @@ class StepController:
         v = np.array([1.0, float(m.l(g)), float(m.d(g)), float(m.h(beta))])
         return self._c[state or self.state] @ v
 
+    def resolve(self, state: str, flex: bool, ext: bool, c: int, pep: bool, aep: bool) -> tuple[str, str | None]:
+        """(new state, last signal that changed it or None) when these signals are present in ``state``:
+        the present signals' Table 2.4 rows applied in table order.  ``c``: ground-contact signal,
+        0 GC (hind leg), 1 not GC, 2 GC and AR, 3 GC and not AR."""
+        order, rows = self._order, self._rows
+        idx = {s: i for i, s in enumerate(order)}
+        active = [False] * len(order)
+        active[idx["ft_pos_flex"]] = flex
+        active[idx["ft_pos_ext"]] = ext
+        active[idx[("gc", "not_gc", "gc_ar", "gc_not_ar")[c]]] = True
+        active[idx["pep"]] = pep
+        if "aep" in idx:
+            active[idx["aep"]] = aep
+        sig = None
+        for k in range(len(order)):
+            if active[k]:
+                nxt = rows[k][state]
+                if nxt != state:
+                    sig = order[k]
+                    state = nxt
+        return state, sig
+
+    def compiled_tables(self):
+        """The controller as arrays for the compiled loop (:mod:`insectmodel.stepping.loop_kernel`):
+        states (names), signals (Table 2.4 row order), next-state and signal index of every
+        (state, flex, ext, contact signal, pep, aep) combination (-1: no change / not a combination of
+        this leg), activation coefficients (state x muscle x [1, l, d, h]) and the scalar constants."""
+        states = list(self.table["states"])
+        sidx = {s: i for i, s in enumerate(states)}
+        hind = self.thr.ar is None
+        nxt = np.full((len(states), 2, 2, 4, 2, 2), -1, dtype=np.int64)
+        sig = np.full(nxt.shape, -1, dtype=np.int64)
+        has_aep = "aep" in self._order and self.thr.aep is not None  # as fast_step's key
+        for si, st in enumerate(states):
+            for flex in (0, 1):
+                for ext in (0, 1):
+                    for c in ((0, 1) if hind else (1, 2, 3)):
+                        for pep in (0, 1):
+                            for aep in ((0, 1) if has_aep else (0,)):
+                                new, sg = self.resolve(st, bool(flex), bool(ext), c, bool(pep), bool(aep))
+                                nxt[si, flex, ext, c, pep, aep] = sidx[new]
+                                sig[si, flex, ext, c, pep, aep] = -1 if sg is None else self._order.index(sg)
+        coef = np.array([np.asarray(self._c[s], float) for s in states])
+        t, m = self.thr, self.magnitude
+        nan = float("nan")
+        consts = dict(flex_thr=t.pos_flex_above, ext_thr=t.pos_ext_below, pep_thr=t.pep,
+                      aep_thr=t.aep if has_aep else nan, ar_thr=t.ar if not hind else nan,
+                      arv_thr=t.ar_flex_velocity if not hind else nan,
+                      ld0=m.ld_min, ldw=m.ld_max - m.ld_min, h0=m.h_min, hw=m.h_max - m.h_min,
+                      lp=m.l_p, lq=m.l_q, dc=m.d_c, dp=m.d_p, dq=m.d_q)
+        flags = dict(hind=hind, has_aep=has_aep, mirror=bool(self.mirror_magnitude))
+        return states, list(self._order), nxt, sig, coef, consts, flags
+
     def fast_step(self):
         """A closure doing update + activations with plain floats (the simulation inner loop)."""
         t = self.thr
-        rows = self._rows
-        order = self._order
-        idx = {s: i for i, s in enumerate(order)}
-        i_flex, i_ext = idx["ft_pos_flex"], idx["ft_pos_ext"]
-        i_pep = idx["pep"]
-        i_aep = idx.get("aep")
         hind = t.ar is None
-        i_gc = idx["gc"] if hind else None
-        i_ng = idx["not_gc"]
-        i_gcar = idx.get("gc_ar")
-        i_gcnar = idx.get("gc_not_ar")
         m = self.magnitude
         ld0, ldw = m.ld_min, m.ld_max - m.ld_min
         h0, hw = m.h_min, m.h_max - m.h_min
         lp, lq, dc, dp, dq = m.l_p, m.l_q, m.d_c, m.d_p, m.d_q
         mirror_mag = self.mirror_magnitude
         flex_thr, ext_thr, pep_thr = t.pos_flex_above, t.pos_ext_below, t.pep
-        aep_thr = t.aep if i_aep is not None else None
+        aep_thr = t.aep if "aep" in self._order else None
         ar_thr, arv_thr = t.ar, t.ar_flex_velocity
         # per state: flattened coefficient rows (6 x 4) as tuples of floats
         coef = {s: tuple(tuple(float(x) for x in row) for row in c) for s, c in self._c.items()}
@@ -284,23 +327,7 @@ class StepController:
         # The new state depends only on (state, which signals are present): resolved once per
         # combination by applying the present signals' rows in table order, then cached.
         cache = {}
-
-        def resolve(state, flex, ext, c, pep, aep):
-            active = [False] * len(order)
-            active[i_flex] = flex
-            active[i_ext] = ext
-            active[(i_gc, i_ng, i_gcar, i_gcnar)[c]] = True
-            active[i_pep] = pep
-            if i_aep is not None:
-                active[i_aep] = aep
-            sig = None
-            for k in range(len(order)):
-                if active[k]:
-                    nxt = rows[k][state]
-                    if nxt != state:
-                        sig = order[k]
-                        state = nxt
-            return state, sig
+        resolve = self.resolve
 
         def step(alpha, beta, gamma, gamma_vel, contact):
             if hind:

@@ -204,18 +204,32 @@ def settle(s: Setup):
         mujoco.mj_step(m, d)
 
 
-def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval_s: float = 1 / 30) -> RunResult:
+ENGINES = ("compiled", "python")
+
+
+def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval_s: float = 1 / 30,
+        engine: str | None = None) -> RunResult:
     """Simulate one condition; returns the record and the transitions that occurred.
 
     ``callback(model, data)`` (rendering, viewer) is called every ``callback_interval_s`` of
     simulated time after the settling phase.
+
+    ``engine``: ``"compiled"`` (:mod:`insectmodel.stepping.loop_kernel`, the default without a callback)
+    or ``"python"`` (the reference loop below, the default with a callback); both give identical results.
     """
     import time
 
+    engine = engine or ("python" if callback else "compiled")
+    if engine not in ENGINES:
+        raise ValueError(f"stepping engine must be one of {ENGINES}, got {engine!r}")
+    if engine == "compiled" and callback:
+        raise ValueError("stepping engine 'compiled' takes no callback (use engine='python')")
     s = s or setup(cfg)
     m, d = s.model, s.data
     settle(s)
     ext = cfg.extensor.attach(s, cfg) if cfg.extensor is not None else None
+    if engine == "compiled":
+        return _run_compiled(cfg, s, ext)
     step = s.controller.fast_step()
     dt = m.opt.timestep
     n = int(round(cfg.duration_s / dt))
@@ -308,7 +322,100 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
             ext_step()  # muscle state over [t, t + dt], its torque applied during this mj_step
         mj_step(m, d)
     wall = time.perf_counter() - w0
-    rec_f = rec_f[:j]
+    return _result(cfg, s, ext, rec_f[:j], rec_state, trans, n, wall)
+
+
+def _noise_blocks(cfg: RunConfig, s: Setup, n_updates: int, chunk: int = 8192):
+    """The angle and activation noise factors of every control update, drawn as the Python loop draws
+    them: one seeded generator, a block of ``chunk`` updates at a time, angle block before activation block."""
+    noisy_a = cfg.angle_noise_rel > 0
+    noisy_m = cfg.activation_noise_rel > 0
+    rng = np.random.default_rng(cfg.seed)
+    noise_a = SensorNoise(rng, 4, cfg.control_interval_s, s.params.get("angle_noise_correlation_s", 0.0))
+    noise_m = SensorNoise(rng, 6, cfg.control_interval_s, s.params.get("activation_noise_correlation_s", 0.0))
+    na, nm = [], []
+    for _ in range(0, n_updates, chunk):
+        if noisy_a:
+            na.append(1.0 + cfg.angle_noise_rel * noise_a.block(chunk))
+        if noisy_m:
+            nm.append(1.0 + cfg.activation_noise_rel * noise_m.block(chunk))
+    na = np.concatenate(na) if na else np.ones((1, 4))
+    nm = np.concatenate(nm) if nm else np.ones((1, 6))
+    return noisy_a, noisy_m, na, nm
+
+
+def _run_compiled(cfg: RunConfig, s: Setup, ext) -> RunResult:
+    """:func:`run`'s loop in :mod:`insectmodel.stepping.loop_kernel` (same operations, same order)."""
+    import time
+
+    from insectmodel.stepping import hill_kernels as hk
+    from insectmodel.stepping import loop_kernel as lk
+
+    m, d = s.model, s.data
+    dt = m.opt.timestep
+    n = int(round(cfg.duration_s / dt))
+    every = max(1, int(round(cfg.record_interval_s / dt)))
+    ctrl_every = int(round(cfg.control_interval_s / dt))
+    n_updates = len(range(0, n, ctrl_every))
+    n_rec = len(range(0, n, every))
+    gc_mode = s.params.get("ground_contact_signal", "force")
+    if gc_mode not in ("force", "collision"):
+        raise ValueError(f"stepping model ground_contact_signal must be 'force' or 'collision', got {gc_mode!r}")
+    noisy_a, noisy_m, na, nm = _noise_blocks(cfg, s, n_updates)
+    ctl = s.controller
+    states, signals, nxt, sig, coef, consts, flags = ctl.compiled_tables()
+    iflags = np.zeros(lk.I_SIZE, dtype=np.int64)
+    iflags[lk.I_STATE0] = states.index(ctl.state)
+    iflags[lk.I_GC_COLLISION] = gc_mode == "collision"
+    iflags[lk.I_NOISY_A], iflags[lk.I_NOISY_M] = noisy_a, noisy_m
+    iflags[lk.I_HIND], iflags[lk.I_HAS_AEP], iflags[lk.I_MIRROR] = flags["hind"], flags["has_aep"], flags["mirror"]
+    iflags[lk.I_HAS_EXT] = ext is not None
+    iflags[lk.I_LO] = s.ctrl_slice.start
+    fc = np.zeros(lk.F_SIZE)
+    fc[lk.F_GC_THR] = s.params["ground_contact_force_mN"]
+    fc[lk.F_KF] = lowpass_gain(cfg.control_interval_s, s.params["fco_velocity_tau_s"])
+    for key, idx in (("flex_thr", lk.F_FLEX), ("ext_thr", lk.F_EXT), ("pep_thr", lk.F_PEP), ("aep_thr", lk.F_AEP),
+                     ("ar_thr", lk.F_AR), ("arv_thr", lk.F_ARV), ("ld0", lk.F_LD0), ("ldw", lk.F_LDW),
+                     ("h0", lk.F_H0), ("hw", lk.F_HW), ("lp", lk.F_LP), ("lq", lk.F_LQ), ("dc", lk.F_DC),
+                     ("dp", lk.F_DP), ("dq", lk.F_DQ)):
+        fc[idx] = consts[key]
+    from insectmodel.stepping.controller import MIRROR_DEG
+
+    fc[lk.F_MIRROR_DEG] = MIRROR_DEG
+    fc[lk.F_DT] = dt
+    if ext is not None:
+        ws, F, P = ext.ws, ext.F, ext.P
+        rates = np.asarray(ext._rates, float)
+        fc[lk.F_INV_DA], fc[lk.F_DRIVE_PER_HZ] = ext._inv_da, ext._drive_per_hz
+        iflags[lk.I_N_RATES] = rates.size
+    else:
+        ws, F, P, rates = np.zeros(hk.WS_SIZE), np.zeros((4, 1, 1)), np.zeros(hk.P_SIZE), np.zeros(1)
+    rec_f = np.empty((n_rec, 17))
+    rec_state = np.empty(n_rec, dtype=np.int64)
+    ext_rows = np.empty((n_rec if ext is not None else 1, 6))
+    tr_time = np.empty(n_updates)
+    tr_from, tr_to, tr_sig = (np.empty(n_updates, dtype=np.int64) for _ in range(3))
+    t0 = d.time
+    w0 = time.perf_counter()
+    j, nt, u, state, last_sig, t_end, level, rate = lk.loop(
+        lk.MJ_STEP, m._address, d._address, n, ctrl_every, every, t0, d.sensordata, d.ctrl, d.qfrc_applied,
+        iflags, fc, nxt, sig, coef, na, nm, ws, F, P, rates, rec_f, rec_state, ext_rows, tr_time, tr_from, tr_to,
+        tr_sig)
+    wall = time.perf_counter() - w0
+    if t_end != d.time:  # MuJoCo reset the data (an unstable step) or advanced time otherwise
+        raise RuntimeError(f"stepping {cfg.condition}: compiled loop time {t_end!r} != MjData.time {d.time!r}")
+    ctl.state = states[state]
+    if last_sig >= 0:
+        ctl.last_signal = signals[last_sig]
+    if ext is not None:
+        ext.level, ext.rate = level, rate
+        ext.rows = [tuple(r) for r in ext_rows[:j].tolist()]
+    trans = [(tr_time[i], states[tr_from[i]], states[tr_to[i]], signals[tr_sig[i]]) for i in range(nt)]
+    return _result(cfg, s, ext, rec_f[:j], [states[i] for i in rec_state[:j]], trans, n, wall)
+
+
+def _result(cfg: RunConfig, s: Setup, ext, rec_f: np.ndarray, rec_state: list, trans: list, n: int,
+            wall: float) -> RunResult:
     table = pd.DataFrame(
         {
             "time_s": rec_f[:, 0],
