@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from insectmodel.stepping import analysis, body, figures, robustness, simulate
+from insectmodel.stepping import analysis, body, robustness, simulate
 from insectmodel.stepping.controller import CONDITIONS
 
 STATE_TABLE_OF_CONDITION = {
@@ -65,6 +65,8 @@ def run_condition(section: dict, condition: str, run_tsv, transitions_tsv, info_
 def figure(section: dict, condition: str, run_tsv, out_png):
     run = read_tsv(run_tsv)
     t0, t1 = section["figure_window_s"]
+    from insectmodel.stepping import figures  # matplotlib: only the jobs that draw import it
+
     fig = figures.kinematics_figure(run, condition, float(t0), float(t1))
     figures.save_png(fig, out_png)
 
@@ -127,6 +129,8 @@ def robustness_sweep(section: dict, out_tsv, tolerance_tsv, out_png):
                              max_cycle_fraction=float(st.get("max_cycle_fraction", float("inf"))))
     write_tsv(table, out_tsv)
     write_tsv(robustness.tolerance(table), tolerance_tsv)
+    from insectmodel.stepping import figures
+
     figures.save_png(figures.robustness_figure(table), out_png)
 
 
@@ -162,4 +166,6 @@ def working_point(section: dict, oat_tsv, map_tsv, summary_tsv, out_png, log=Non
     write_tsv(oat, oat_tsv)
     write_tsv(mp, map_tsv)
     write_tsv(summ, summary_tsv)
+    from insectmodel.stepping import figures
+
     figures.save_png(figures.working_point_figure(oat, mp, summ), out_png)
