@@ -6,7 +6,9 @@ Reports microseconds per physics step for
   bare_same_model   mj_step of the same model (muscle actuators present, constant activation),
   bare_no_muscles   mj_step of the same bodies without actuators (the plain capsule model),
   stepping_loop     the full run loop of insectmodel.stepping.simulate.run (sensors, controller,
-                    activations, recording) with the same model,
+                    activations, recording) with the same model: the compiled loop (the default engine,
+                    stepping.loop_kernel, issue 16),
+  python_loop       the same loop in Python (engine="python", the reference; runs with a frame callback),
 and the ratio stepping_loop / bare_same_model (issue 6: at most 1.6) and the real-time factor.
 The muscles are MuJoCo actuators, so their cost is inside mj_step in both loops; the ratio against
 the actuator-free model shows what the muscles themselves add.  Each figure is the best of 3 repeats.
@@ -46,17 +48,20 @@ def main(argv=None):
     params = s.params
     spec = body.BodySpec(stepping_leg=s.leg)
     no_muscles = body.build_model(replace(spec, with_muscles=False), params, cfg.timestep_s)
-    res = {"bare_same_model": [], "bare_no_muscles": [], "stepping_loop": []}
+    res = {"bare_same_model": [], "bare_no_muscles": [], "stepping_loop": [], "python_loop": []}
     for _ in range(args.repeats):
         res["bare_same_model"].append(bare_loop(s.model, args.seconds, params["hold_activation"]))
         res["bare_no_muscles"].append(bare_loop(no_muscles, args.seconds, None))
         r = simulate.run(cfg)
         res["stepping_loop"].append(r.wall_s / r.n_steps * 1e6)
+        r = simulate.run(cfg, engine="python")
+        res["python_loop"].append(r.wall_s / r.n_steps * 1e6)
     best = {k: min(v) for k, v in res.items()}
     print(f"condition {args.condition}, dt = {cfg.timestep_s * 1e3:.3f} ms, {args.seconds:g} s simulated, best of {args.repeats}")
     for k, v in best.items():
         print(f"  {k:16s} {v:8.2f} us/step")
     print(f"  ratio stepping_loop / bare_same_model = {best['stepping_loop'] / best['bare_same_model']:.2f} (limit 1.6)")
+    print(f"  ratio python_loop / bare_same_model = {best['python_loop'] / best['bare_same_model']:.2f}")
     print(f"  ratio stepping_loop / bare_no_muscles = {best['stepping_loop'] / best['bare_no_muscles']:.2f}")
     print(f"  real-time factor of the stepping loop = {cfg.timestep_s / (best['stepping_loop'] * 1e-6):.1f}")
     return best
