@@ -292,18 +292,34 @@ def drift_robust_passive(points: pd.DataFrame) -> tuple[pd.DataFrame | None, str
     return passive, ""
 
 
+@dataclass
+class _DesignBase:
+    """What :func:`corrected_design` reads from the points table (the same for every bootstrap draw): the thesis's
+    design and the trial ids of each curve's used points."""
+
+    design: Design
+    ids: dict[str, list[str]]  # curve -> trial ids of its used points, in the design's order
+
+    @classmethod
+    def from_points(cls, points: pd.DataFrame) -> "_DesignBase":
+        return cls(Design.from_points(points),
+                   {curve: used(points, curve)["trial_id"].astype(str).tolist()
+                    for curve in ("force_activation", "force_length", "quick_release")})
+
+
 def corrected_design(points: pd.DataFrame, c: Corrections, phi: float | None = None, k3: float | None = None,
-                     passive_shift: np.ndarray | None = None) -> Design:
+                     passive_shift: np.ndarray | None = None, _base: _DesignBase | None = None) -> Design:
     """The thesis's design with the corrections applied (``phi``, ``k3``, ``passive_shift``: one draw of their
-    uncertainty for the intervals; default the point estimates)."""
-    d = Design.from_points(points)
+    uncertainty for the intervals; default the point estimates). ``_base``: ``points`` read once
+    (:class:`_DesignBase`, the bootstrap's replicates share it)."""
+    base = _DesignBase.from_points(points) if _base is None else _base
+    d = base.design
     phi = c.trend.phi if phi is None else phi
 
     def factors(curve):
-        ids = used(points, curve)["trial_id"].astype(str)
-        return np.array([c.trend.factor(c.dose.get(t, 0.0), phi) for t in ids], float)
+        return np.array([c.trend.factor(c.dose.get(t, 0.0), phi) for t in base.ids[curve]], float)
 
-    qr_ids = used(points, "quick_release")["trial_id"].astype(str).to_numpy()
+    qr_ids = base.ids["quick_release"]
     fq = factors("quick_release")
     step = d.qr_step.copy()
     k = c.k3["k3"] if k3 is None else k3
@@ -330,11 +346,12 @@ def corrected_bootstrap(points: pd.DataFrame, c: Corrections, cs: CorrectionSett
         point = np.array([chain.params[k] for k in PARAMETER_NAMES], float)
         rows = []
         spread = c.passive["spread_mN"].to_numpy(float) if c.passive is not None else None
+        base = _DesignBase.from_points(points)  # read once, not per replicate
         for _ in range(len(noise)):
             phi = c.trend.phi + (c.trend.se if math.isfinite(c.trend.se) else 0.0) * rng.standard_normal()
             k3 = c.k3["k3"] + (c.k3["k3_sd"] if math.isfinite(c.k3["k3_sd"]) else 0.0) * rng.standard_normal()
             shift = spread * rng.standard_normal(spread.size) if spread is not None else None
-            db = corrected_design(points, c, phi, k3 if math.isfinite(k3) else None, shift)
+            db = corrected_design(points, c, phi, k3 if math.isfinite(k3) else None, shift, _base=base)
             cb = fit_chain(db, settings.k3_source, use_cvxpy=False, c_neg_min=settings.c_neg_min,
                            lengthening_reference=settings.lengthening_reference, passive_fit=settings.passive_fit)
             rows.append([cb.params[k] for k in PARAMETER_NAMES])
