@@ -11,7 +11,8 @@ import importlib
 # ``insectmodel.fitting.points`` (as the extraction does) does not load scipy.optimize.
 _WHERE = {
     **dict.fromkeys(("PARAMETER_NAMES", "AnimalFit", "Design", "FitSettings", "fit_animal", "fit_chain",
-                     "load_parameter_table", "load_parameters", "write_fit"), "animal"),
+                     "write_fit"), "animal"),
+    **dict.fromkeys(("load_parameter_table", "load_parameters"), "parameter_table"),  # without scipy.optimize
     **dict.fromkeys(("FitFailed", "FitResult", "r_squared"), "curve_fits"),
     **dict.fromkeys(("POINT_COLUMNS", "read_points", "write_points"), "points"),
 }

@@ -46,6 +46,11 @@ from insectmodel.fitting.curve_fits import (
     fit_series_elastic,
     fit_vmax_inf,
 )
+from insectmodel.fitting.parameter_table import (  # noqa: F401  (read back; defined apart, without scipy)
+    load_parameter_table,
+    load_parameters,
+    parameters_from_table,
+)
 from insectmodel.fitting.points import used
 from insectmodel.muscle.curves import C_POS, FULL_ACTIVATION_FREQUENCY_HZ, ForceActivation
 from insectmodel.muscle.parameters import TABLE_4_1_COLUMNS, UNITS, HillParameters
@@ -443,29 +448,3 @@ def write_fit(fit: AnimalFit, folder: Path | str) -> dict[str, Path]:
     _write(fit.quality, out["quality"])
     _write(fit.intermediate, out["intermediate"])
     return out
-
-
-def parameters_from_table(df: pd.DataFrame, source: str) -> HillParameters:
-    missing = [c for c in ("parameter", "value") if c not in df.columns]
-    if missing:
-        raise ValueError(f"{source}: missing column(s) {', '.join(missing)}")
-    vals = dict(zip(df["parameter"].astype(str), pd.to_numeric(df["value"], errors="coerce")))
-    nan = [k for k in TABLE_4_1_COLUMNS if k in vals and not math.isfinite(vals[k])]
-    if nan:
-        raise ValueError(f"{source}: parameter(s) {', '.join(nan)} have no value (their fit failed; "
-                         "see quality.tsv next to it)")
-    return HillParameters.from_dict({k: v for k, v in vals.items()}, source=source)
-
-
-def load_parameters(path: Path | str) -> HillParameters:
-    """Read ``results/fits/<animal>/parameters.tsv`` into :class:`HillParameters`."""
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"{path}: parameter table is missing")
-    df = pd.read_csv(path, sep="\t")
-    return parameters_from_table(df, str(path))
-
-
-def load_parameter_table(path: Path | str) -> pd.DataFrame:
-    """The full table (with intervals) of one animal."""
-    return pd.read_csv(path, sep="\t")

@@ -73,13 +73,13 @@ def write_tsv(df: pd.DataFrame, path: Path | str) -> None:
 
 
 def load_parameter_table(path):
-    from insectmodel.fitting import load_parameter_table as _load  # imports scipy.optimize: only when needed
+    from insectmodel.fitting.parameter_table import load_parameter_table as _load  # pandas only, no scipy
 
     return _load(path)
 
 
 def load_parameters(path):
-    from insectmodel.fitting import load_parameters as _load
+    from insectmodel.fitting.parameter_table import load_parameters as _load
 
     return _load(path)
 
