@@ -149,6 +149,24 @@ _JOINT_ROWS = {
 }
 
 
+def magnitudes(gamma: float, beta: float, mirror: bool, mirror_deg: float, ld0: float, ldw: float, h0: float,
+               hw: float, lp: float, lq: float, dc: float, dp: float, dq: float) -> tuple[float, float, float]:
+    """The magnitudes l(gamma), d(gamma), h(beta) of the equations under Table 2.5 on plain floats, clipped at 0:
+    p = (gamma - ld_min) / (ld_max - ld_min), l = l_p p + l_q (1 - p), d = d_c + d_p p + d_q (1 - p),
+    h = 1 - (beta - h_min) / (h_max - h_min); gamma read as ``mirror_deg - gamma`` where ``mirror``
+    (hind leg, docs/errata.md).  One source for the Python loop (:meth:`StepController.fast_step`) and the
+    compiled one (:mod:`insectmodel.stepping.loop_kernel` compiles this function)."""
+    g = mirror_deg - gamma if mirror else gamma
+    p = (g - ld0) / ldw
+    lv = lp * p + lq * (1.0 - p)
+    lv = lv if lv > 0.0 else 0.0
+    dv = dc + dp * p + dq * (1.0 - p)
+    dv = dv if dv > 0.0 else 0.0
+    hv = 1.0 - (beta - h0) / hw
+    hv = hv if hv > 0.0 else 0.0
+    return lv, dv, hv
+
+
 def activation_coefficients(condition: str, states: list[str]) -> dict[str, np.ndarray]:
     """Per state a (6, 4) array C so that activations = C @ [1, l(gamma), d(gamma), h(beta)]."""
     col = reference.item("table_2_5")["legs"][ACTIVATION_COLUMN[condition]]
@@ -345,14 +363,7 @@ class StepController:
             if sig is not None:
                 ctl.last_signal = sig
             ctl.state = state
-            g = MIRROR_DEG - gamma if mirror_mag else gamma
-            p = (g - ld0) / ldw
-            lv = lp * p + lq * (1.0 - p)
-            lv = lv if lv > 0.0 else 0.0
-            dv = dc + dp * p + dq * (1.0 - p)
-            dv = dv if dv > 0.0 else 0.0
-            hv = 1.0 - (beta - h0) / hw
-            hv = hv if hv > 0.0 else 0.0
+            lv, dv, hv = magnitudes(gamma, beta, mirror_mag, MIRROR_DEG, ld0, ldw, h0, hw, lp, lq, dc, dp, dq)
             return state, [c0 + c1 * lv + c2 * dv + c3 * hv for (c0, c1, c2, c3) in coef[state]]
 
         return step

@@ -35,6 +35,7 @@ from numba import njit
 
 from insectmodel import jit as _j
 from insectmodel.simulation import kernels as _k
+from insectmodel.stepping import controller as _ctl
 from insectmodel.stepping import hill_kernels as hk
 
 DEG = 180.0 / np.pi  # as simulate.DEG (math.pi)
@@ -66,6 +67,8 @@ MJ_STEP = _mj_step_function()
 
 
 def _build(tag):
+    magnitudes = njit(cache=True, error_model="numpy")(_ctl.magnitudes)  # the controller's own source
+
     @njit(cache=True, error_model="numpy")
     def loop_(mj_step, m_ptr, d_ptr, n, ctrl_every, every, t0, sens, ctrl, qfrc, iflags, fc,
               trans_next, trans_sig, coef, na, nm, ws, F, P, rates,
@@ -137,15 +140,7 @@ def _build(tag):
                 state = trans_next[state, fl, ex, c, pe, ae]
                 if sg >= 0:
                     last_sig = sg
-                # Table 2.5 magnitudes (controller.fast_step)
-                g = mirror_deg - g_ if mirror else g_
-                p = (g - ld0) / ldw
-                lv = lp * p + lq * (1.0 - p)
-                lv = lv if lv > 0.0 else 0.0
-                dv = dc + dp * p + dq * (1.0 - p)
-                dv = dv if dv > 0.0 else 0.0
-                hv = 1.0 - (b_ - h0) / hw
-                hv = hv if hv > 0.0 else 0.0
+                lv, dv, hv = magnitudes(g_, b_, mirror, mirror_deg, ld0, ldw, h0, hw, lp, lq, dc, dp, dq)  # Table 2.5
                 for i in range(6):
                     cf = coef[state, i]
                     acts[i] = cf[0] + cf[1] * lv + cf[2] * dv + cf[3] * hv  # Table 2.5
@@ -206,5 +201,5 @@ def _build(tag):
     return loop_
 
 
-TAG = _j.source_hash(_j, _j._f, _k, hk, sys.modules[__name__])
+TAG = _j.source_hash(_j, _j._f, _k, hk, _ctl, sys.modules[__name__])
 loop = _build(TAG)
