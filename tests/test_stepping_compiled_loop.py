@@ -41,7 +41,7 @@ def test_compiled_loop_equals_the_python_loop_at_half_dt_and_with_correlated_noi
                                               "activation_noise_correlation_s": 0.005})
     a, b = _same(cfg)
     assert a.n_steps == b.n_steps == 8000
-    # the noise blocks are drawn as the Python loop draws them, also past one block of 8192 updates
+    # past one block of 8192 noise updates
     _same(replace(cfg, duration_s=4.5, timestep_s=5e-4, model_overrides={}))
 
 

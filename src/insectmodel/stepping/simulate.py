@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 
 from insectmodel.stepping import body
-from insectmodel.stepping.controller import CONDITION_LEG, StepController
+from insectmodel.stepping.controller import CONDITION_LEG, MIRROR_DEG, StepController
 from insectmodel.stepping.muscles import MUSCLE_NAMES
 
 DEG = 180.0 / math.pi
@@ -225,17 +225,22 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
     if engine == "compiled" and callback:
         raise ValueError("stepping engine 'compiled' takes no callback (use engine='python')")
     s = s or setup(cfg)
+    gc_mode = s.params.get("ground_contact_signal", "force")
+    if gc_mode not in ("force", "collision"):
+        raise ValueError(f"stepping model ground_contact_signal must be 'force' or 'collision', got {gc_mode!r}")
     m, d = s.model, s.data
     settle(s)
     ext = cfg.extensor.attach(s, cfg) if cfg.extensor is not None else None
-    if engine == "compiled":
-        return _run_compiled(cfg, s, ext)
-    step = s.controller.fast_step()
     dt = m.opt.timestep
     n = int(round(cfg.duration_s / dt))
     every = max(1, int(round(cfg.record_interval_s / dt)))
-    cb_every = max(1, int(round(callback_interval_s / dt))) if callback else 0
     ctrl_every = int(round(cfg.control_interval_s / dt))
+    # noise factors of every control update (u), drawn before the loop: the same numbers for both engines
+    noisy_a, noisy_m, na, nm = _noise_blocks(cfg, s, len(range(0, n, ctrl_every)))
+    if engine == "compiled":
+        return _run_compiled(cfg, s, ext, n, every, ctrl_every, gc_mode == "collision", noisy_a, noisy_m, na, nm)
+    step = s.controller.fast_step()
+    cb_every = max(1, int(round(callback_interval_s / dt))) if callback else 0
     u = 0  # control-update counter (noise is drawn per update, independent of dt)
     contact = False
     n_rec = n // every + 1
@@ -244,20 +249,10 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
     trans = []
     sens = d.sensordata
     gc_thr = s.params["ground_contact_force_mN"]
-    gc_mode = s.params.get("ground_contact_signal", "force")
-    if gc_mode not in ("force", "collision"):
-        raise ValueError(f"stepping model ground_contact_signal must be 'force' or 'collision', got {gc_mode!r}")
     gc_collision = gc_mode == "collision"
     ctrl = d.ctrl
     sl = s.ctrl_slice
     lo = sl.start
-    noisy_a = cfg.angle_noise_rel > 0
-    noisy_m = cfg.activation_noise_rel > 0
-    rng = np.random.default_rng(cfg.seed)
-    noise_a = SensorNoise(rng, 4, cfg.control_interval_s, s.params.get("angle_noise_correlation_s", 0.0))
-    noise_m = SensorNoise(rng, 6, cfg.control_interval_s, s.params.get("activation_noise_correlation_s", 0.0))
-    chunk = 8192
-    na = nm = None
     t0 = d.time
     prev_state = s.controller.state
     # FT velocity as the fCO senses it: first-order low-pass (state of the sense organ, not of
@@ -281,15 +276,11 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
             # exceeds the threshold (sensor 6)
             contact = sv[13] > 0.0 if gc_collision else sv[6] > gc_thr
             if noisy_a:
-                if u % chunk == 0:
-                    na = 1.0 + cfg.angle_noise_rel * noise_a.block(chunk)
-                r = na[u % chunk]
+                r = na[u]
                 a_, b_, g_, gv = a_ * r[0], b_ * r[1], g_ * r[2], gv * r[3]
             state, acts = step(a_, b_, g_, gv, contact)
             if noisy_m:
-                if u % chunk == 0:
-                    nm = 1.0 + cfg.activation_noise_rel * noise_m.block(chunk)
-                r = nm[u % chunk]
+                r = nm[u]
                 acts = [max(0.0, x * y) for x, y in zip(acts, r)]
             if ext is not None:
                 acts = ext.command(acts)  # extensor level -> the plug-in muscle; its actuator gets 0
@@ -326,8 +317,9 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
 
 
 def _noise_blocks(cfg: RunConfig, s: Setup, n_updates: int, chunk: int = 8192):
-    """The angle and activation noise factors of every control update, drawn as the Python loop draws
-    them: one seeded generator, a block of ``chunk`` updates at a time, angle block before activation block."""
+    """(noisy_a, noisy_m, angle factors, activation factors) of every control update: one generator seeded
+    with ``cfg.seed``, a block of ``chunk`` updates at a time, the angle block before the activation block
+    (the order in which the run loop drew them when it drew them as it went, so seeds keep their runs)."""
     noisy_a = cfg.angle_noise_rel > 0
     noisy_m = cfg.activation_noise_rel > 0
     rng = np.random.default_rng(cfg.seed)
@@ -344,7 +336,8 @@ def _noise_blocks(cfg: RunConfig, s: Setup, n_updates: int, chunk: int = 8192):
     return noisy_a, noisy_m, na, nm
 
 
-def _run_compiled(cfg: RunConfig, s: Setup, ext) -> RunResult:
+def _run_compiled(cfg: RunConfig, s: Setup, ext, n: int, every: int, ctrl_every: int, gc_collision: bool,
+                  noisy_a: bool, noisy_m: bool, na: np.ndarray, nm: np.ndarray) -> RunResult:
     """:func:`run`'s loop in :mod:`insectmodel.stepping.loop_kernel` (same operations, same order)."""
     import time
 
@@ -353,20 +346,13 @@ def _run_compiled(cfg: RunConfig, s: Setup, ext) -> RunResult:
 
     m, d = s.model, s.data
     dt = m.opt.timestep
-    n = int(round(cfg.duration_s / dt))
-    every = max(1, int(round(cfg.record_interval_s / dt)))
-    ctrl_every = int(round(cfg.control_interval_s / dt))
     n_updates = len(range(0, n, ctrl_every))
     n_rec = len(range(0, n, every))
-    gc_mode = s.params.get("ground_contact_signal", "force")
-    if gc_mode not in ("force", "collision"):
-        raise ValueError(f"stepping model ground_contact_signal must be 'force' or 'collision', got {gc_mode!r}")
-    noisy_a, noisy_m, na, nm = _noise_blocks(cfg, s, n_updates)
     ctl = s.controller
     states, signals, nxt, sig, coef, consts, flags = ctl.compiled_tables()
     iflags = np.zeros(lk.I_SIZE, dtype=np.int64)
     iflags[lk.I_STATE0] = states.index(ctl.state)
-    iflags[lk.I_GC_COLLISION] = gc_mode == "collision"
+    iflags[lk.I_GC_COLLISION] = gc_collision
     iflags[lk.I_NOISY_A], iflags[lk.I_NOISY_M] = noisy_a, noisy_m
     iflags[lk.I_HIND], iflags[lk.I_HAS_AEP], iflags[lk.I_MIRROR] = flags["hind"], flags["has_aep"], flags["mirror"]
     iflags[lk.I_HAS_EXT] = ext is not None
@@ -379,8 +365,6 @@ def _run_compiled(cfg: RunConfig, s: Setup, ext) -> RunResult:
                      ("h0", lk.F_H0), ("hw", lk.F_HW), ("lp", lk.F_LP), ("lq", lk.F_LQ), ("dc", lk.F_DC),
                      ("dp", lk.F_DP), ("dq", lk.F_DQ)):
         fc[idx] = consts[key]
-    from insectmodel.stepping.controller import MIRROR_DEG
-
     fc[lk.F_MIRROR_DEG] = MIRROR_DEG
     fc[lk.F_DT] = dt
     if ext is not None:
