@@ -86,7 +86,7 @@ def _build(tag):
         Y[0] = L - hg * v
         set_factors(F, P, act_stage)
         rest[0] = rest_stage
-        s = solve_stage_(base, hg, Y, F, P, rest, lo, hi, mn, ba, tol)
+        s = solve_stage(base, hg, Y, F, P, rest, lo, hi, mn, ba, tol)
         if not s < tol:
             return 1
         v1 = (base[0] - Y[0]) / hg
@@ -94,7 +94,7 @@ def _build(tag):
         Y[0] = Y[0] - (1.0 - g) * h * v1
         set_factors(F, P, act_end)
         rest[0] = rest_end
-        s = solve_stage_(base, hg, Y, F, P, rest, lo, hi, mn, ba, tol)
+        s = solve_stage(base, hg, Y, F, P, rest, lo, hi, mn, ba, tol)
         if not s < tol:
             return 1
         ws[WS_LCE] = Y[0]
@@ -133,7 +133,7 @@ def _build(tag):
         qfrc[int(P[P_DOF])] = -arm * f
         return f
 
-    return set_factors_, sdirk_step_, muscle_step_, loop_step_
+    return set_factors_, solve_stage_, sdirk_step_, muscle_step_, loop_step_
 
 
-set_factors, sdirk_step, muscle_step, loop_step = _build(_j.FORMULAS_HASH)
+set_factors, solve_stage, sdirk_step, muscle_step, loop_step = _build(_j.FORMULAS_HASH)

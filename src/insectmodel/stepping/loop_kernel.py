@@ -66,8 +66,13 @@ def _mj_step_function():
 MJ_STEP = _mj_step_function()
 
 
+# the controller's own source, compiled; a module global, not a closure variable of loop_: numba's cache key
+# pickles the closure, and a compiled function pickles with a per-process id, so a closure holding one
+# missed the cache in every new process (insectmodel.jit)
+magnitudes = njit(cache=True, error_model="numpy")(_ctl.magnitudes)
+
+
 def _build(tag):
-    magnitudes = njit(cache=True, error_model="numpy")(_ctl.magnitudes)  # the controller's own source
 
     @njit(cache=True, error_model="numpy")
     def loop_(mj_step, m_ptr, d_ptr, n, ctrl_every, every, t0, sens, ctrl, qfrc, iflags, fc,
