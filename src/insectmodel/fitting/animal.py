@@ -47,6 +47,7 @@ from insectmodel.fitting.curve_fits import (
     fit_vmax_inf,
 )
 from insectmodel.fitting.parameter_table import (  # noqa: F401  (read back; defined apart, without scipy)
+    FORCE_LENGTH_LEVEL_PREFIX,
     load_parameter_table,
     load_parameters,
     parameters_from_table,
@@ -137,7 +138,6 @@ class ChainFit:
     fv_levels: dict[float, FitResult] = field(default_factory=dict)
 
 
-FORCE_LENGTH_LEVEL_PREFIX = "force_length_level_"  # quality rows of the per-level eq 3.29 fits
 
 
 def _level_name(act: float) -> str:

@@ -14,6 +14,8 @@ import pandas as pd
 
 from insectmodel.muscle.parameters import TABLE_4_1_COLUMNS, HillParameters
 
+FORCE_LENGTH_LEVEL_PREFIX = "force_length_level_"  # quality.tsv rows of the per-level eq 3.29 fits
+
 
 def parameters_from_table(df: pd.DataFrame, source: str) -> HillParameters:
     missing = [c for c in ("parameter", "value") if c not in df.columns]

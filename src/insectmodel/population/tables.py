@@ -11,9 +11,7 @@ from typing import Mapping
 
 import numpy as np
 import pandas as pd
-from scipy.stats import spearmanr
-
-from insectmodel.fitting.animal import FORCE_LENGTH_LEVEL_PREFIX, load_parameter_table
+from insectmodel.fitting.parameter_table import FORCE_LENGTH_LEVEL_PREFIX, load_parameter_table
 from insectmodel.muscle.parameters import TABLE_4_1_COLUMNS
 from insectmodel.reference import item
 
@@ -132,6 +130,8 @@ def spearman_pairs(m: pd.DataFrame, alpha: float | None = None) -> pd.DataFrame:
     (scipy's t-approximation, two-sided), whether p < alpha (default: derived from the nominal 0.05 over
     the 45 pairs, :func:`spearman_alpha`), and the fit both parameters come from when it is the same one
     (``same_fit``)."""
+    from scipy.stats import spearmanr  # here, not at the top: most jobs that import this module need no scipy.stats
+
     if alpha is None:
         alpha = spearman_alpha()
     rows = []
@@ -150,6 +150,8 @@ def spearman_pairs(m: pd.DataFrame, alpha: float | None = None) -> pd.DataFrame:
 
 def weak_correlations(m: pd.DataFrame) -> pd.DataFrame:
     """Section 4.4.1's weak correlations (R^2 of a linear fit) next to the thesis's values, plus A-curv_hyp."""
+    from scipy.stats import spearmanr
+
     ref = item("weak_correlations_4_4_1")
     rows = []
     for pair in ref["pairs"]:

@@ -16,9 +16,9 @@ between grid points.
 from __future__ import annotations
 
 import numpy as np
-from scipy.signal import lfilter
 
 from insectmodel.muscle import FULL_ACTIVATION_FREQUENCY_HZ
+from insectmodel.virtual_lab.filters import lfilter
 
 
 def exponential_trace(t: np.ndarray, pulses: np.ndarray, tau: float) -> np.ndarray:

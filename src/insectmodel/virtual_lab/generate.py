@@ -18,7 +18,6 @@ from typing import Any, Iterable, Mapping
 import numpy as np
 import pandas as pd
 import yaml
-from scipy.signal import lfilter
 
 from insectmodel import rawdata
 from insectmodel.muscle import HillParameters
@@ -27,6 +26,7 @@ from insectmodel.reference import item, table_4_1
 from . import GENERATOR_NAME
 from .activation import exponential_trace, population_activations
 from .engine import Lane, resting_state, simulate
+from .filters import lfilter
 from .lever import LeverSettings, piecewise_linear, servo_response
 from .muscle import VirtualMuscle
 from .params import VirtualAnimal, draw_animal

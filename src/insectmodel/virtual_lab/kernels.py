@@ -192,3 +192,15 @@ def _build(tag):
 
 
 fv_vmax, lane = _build(_j.FORMULAS_HASH)
+
+
+@njit(cache=True, error_model="numpy")
+def first_order_filter(b0, b1, a1, x, out):
+    """scipy.signal.lfilter([b0, b1], [1, a1], x) from rest into ``out``: its direct form II transposed with one
+    delay, the same operations in the same order (:func:`insectmodel.virtual_lab.filters.lfilter`)."""
+    z = 0.0
+    for k in range(x.shape[0]):
+        xn = x[k]
+        yn = z + b0 * xn
+        z = xn * b1 - yn * a1
+        out[k] = yn

@@ -22,7 +22,8 @@ from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
 
 import numpy as np
-from scipy.signal import lfilter
+
+from .filters import lfilter
 
 
 @dataclass(frozen=True)
