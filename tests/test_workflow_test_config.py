@@ -199,6 +199,24 @@ def test_a_library_change_reruns_the_jobs_that_run_it_and_only_those(finished_ru
 
 
 @pytest.mark.slow
+def test_the_index_waits_for_every_table_and_figure_it_lists(finished_run):
+    """The index lists every table and figure of results/tables and results/figures, the registry's items and
+    the others ("Other results": the working-point map, the recovery tables, ...), read from disk when it is
+    built: each must be one of its inputs, or the page would show whichever of them happened to be finished."""
+    proc = snakemake(finished_run, "-n", "--forcerun", "report_index", "--", "reports/index.html")
+    out = proc.stdout + proc.stderr
+    block = out[out.index("rule report_index:"):]
+    inputs = set(block[block.index("input:") + len("input:"):].splitlines()[0].replace(",", " ").split())
+    listed = sorted(str(p.relative_to(finished_run)) for d in ("tables", "figures")
+                    for p in (finished_run / "results" / d).iterdir() if p.is_file())
+    assert "results/figures/stepping_working_point.png" in listed and "results/tables/recovery.tsv" in listed
+    # an SVG twin is written by the job that writes its PNG (insectmodel.plotting.save_figure): waiting for the PNG
+    # waits for it
+    missing = [p for p in listed if p not in inputs and not (p.endswith(".svg") and p[:-4] + ".png" in inputs)]
+    assert not missing, f"the index lists these but does not wait for them: {missing}"
+
+
+@pytest.mark.slow
 def test_the_default_run_does_not_make_the_opt_in_population_study(finished_run):
     assert not (finished_run / "results" / "population_study").exists()
     assert not list((finished_run / "logs").glob("population_study*"))

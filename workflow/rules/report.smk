@@ -79,6 +79,7 @@ rule report_animal_page:
 rule report_index:
     input:
         registered=report_index_inputs,
+        other=report_other_inputs,
         pages=expand(REPORTS / "animals" / "{animal}.html", animal=ANIMALS),
         summary=RESULTS / "validation" / "summary.tsv",
         population_study=report_population_study_inputs,

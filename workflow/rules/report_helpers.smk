@@ -43,6 +43,22 @@ def report_index_inputs(wildcards):
     return paths
 
 
+# The index also lists, under "Other results", the tables and figures of the workflow that no registry item
+# claims (the working-point map, the recovery tables, ...), read from results/ when it is built: it waits for
+# them too, or it would list whichever of them happened to be finished (one stage's rule file = its stage).
+def report_other_inputs(wildcards):
+    paths = []
+    for r in workflow.rules:
+        stage = Path(r.snakefile).stem
+        if r.name in REPORT_RULES[1:] or stage == "population_study" or not _report_waits_for(stage):
+            continue
+        for out in r.output:
+            path = str(out)
+            if not r.wildcard_names and Path(path).parent in (RESULTS / "figures", RESULTS / "tables"):
+                paths.append(path)
+    return sorted(set(paths))
+
+
 def report_animal_inputs(wildcards):
     a = wildcards.animal
     paths = [str(RESULTS / "validation" / f"{a}.status.json"), str(RESULTS / "validation" / f"{a}.tsv")]
