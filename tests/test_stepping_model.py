@@ -134,3 +134,63 @@ def test_muscle_pulls_only_and_pair_balances_at_rest():
     assert pro.torque(2.0, pro.theta_rest, 0) + ret.torque(2.0, ret.theta_rest, 0) == pytest.approx(0.0, abs=1e-12)
     off = pro.theta_rest + 0.2
     assert pro.torque(2.0, off, 0) + ret.torque(2.0, off, 0) < 0
+
+
+# ------------------------------------------------------------------ supporting legs on a held trunk (issue 16)
+@pytest.mark.parametrize("condition", ["front_forward", "hind_forward"])
+def test_static_supporting_legs_on_a_held_trunk_leave_the_stepping_leg_as_it_was(condition):
+    """With the trunk held the five supporting legs are mechanically apart from the stepping leg: welded at rest
+    (the default, trunk.supporting_legs_when_held: static) the run is the jointed model's, to solver rounding."""
+    from insectmodel.stepping import simulate
+
+    jointed = {"trunk": {"supporting_legs_when_held": "jointed"}}
+    runs = {}
+    for name, over in (("static", {}), ("jointed", jointed)):
+        cfg = simulate.RunConfig(condition, duration_s=3.0, model_overrides=over)
+        s = simulate.setup(cfg)
+        runs[name] = (s, simulate.run(cfg))
+    (s_static, r_static), (s_jointed, r_jointed) = runs["static"], runs["jointed"]
+    plate = 2 if body.ground_params(s_static.params)["model"] == "tread_plate" else 0
+    assert (s_static.model.nv, s_static.model.nu) == (3 + plate, 6)
+    assert (s_jointed.model.nv, s_jointed.model.nu) == (18 + plate, 36)
+    assert len(r_static.transitions) > 10
+    assert r_static.transitions.equals(r_jointed.transitions)
+    assert (r_static.table["state"] == r_jointed.table["state"]).all()
+    for col in ("alpha_deg", "beta_deg", "gamma_deg", "tarsus_z_mm", "contact_force_mN"):
+        np.testing.assert_allclose(r_static.table[col], r_jointed.table[col], rtol=0, atol=1e-6, err_msg=col)
+
+
+def test_static_supporting_legs_stand_at_their_rest_posture_and_touch_nothing():
+    from insectmodel.stepping import simulate
+
+    s = simulate.setup(simulate.RunConfig("hind_forward", duration_s=1.0))
+    jointed = simulate.setup(simulate.RunConfig("hind_forward", duration_s=1.0,
+                                                model_overrides={"trunk": {"supporting_legs_when_held": "jointed"}}))
+    def pose(m):
+        d = mujoco.MjData(m)
+        mujoco.mj_resetDataKeyframe(m, d, 0)
+        mujoco.mj_forward(m, d)
+        return {n: (d.geom(n).xpos.copy(), d.geom(n).xmat.copy()) for n in ("L1_tibia", "R2_tibia", "L3_femur")}
+
+    # the welded legs stand where the jointed ones start (their keyframe posture)
+    welded, start = pose(s.model), pose(jointed.model)
+    for n in welded:
+        np.testing.assert_allclose(welded[n][0], start[n][0], atol=1e-9, err_msg=n)
+        np.testing.assert_allclose(welded[n][1], start[n][1], atol=1e-12, err_msg=n)
+    for side in body.SIDES:
+        for lt in body.LEG_TYPES:
+            leg = body.leg_name(side, lt)
+            if leg == s.leg:
+                continue
+            for seg in body.SEGMENTS:
+                g = s.model.geom(f"{leg}_{seg}")
+                assert g.contype[0] == 0 and g.conaffinity[0] == 0, f"{leg}_{seg}"
+
+
+def test_supporting_legs_of_a_free_trunk_stay_jointed_and_a_bad_mode_is_named():
+    from insectmodel.stepping import simulate
+
+    s = simulate.setup(simulate.RunConfig("middle_sideways", duration_s=1.0))
+    assert s.model.nu == 36  # free trunk: the five supporting legs carry it
+    with pytest.raises(ValueError, match="supporting_legs_when_held"):
+        body.supporting_legs_static(body.model_params({"trunk": {"held": True, "supporting_legs_when_held": "glued"}}))

@@ -14,6 +14,13 @@ trunk:
   # coxae (leg_insertion_x), lifting a hind leg tips the trunk back onto the abdomen's tip (the R3 hip
   # drops from 10.0 to 7.8 mm), though section 2.2.2 has the other legs "stabilize the animal's position".
   held: false
+  # With the trunk held, the five supporting legs are mechanically apart from the stepping leg: the trunk
+  # does not move, and they touch neither the stepping leg's ground (tread-plate, collision bit 2) nor the
+  # stepping leg. `static` welds them at their rest posture (drawn in the video, no joints, contacts or
+  # muscles): the same mechanics for the stepping leg at 2-2.6x less cost per step (issue 16). `jointed`
+  # simulates them held by co-contraction, as the free-trunk conditions do. The held pose itself is always
+  # measured on the free six-legged body (simulate.hold_trunk_where_it_stands).
+  supporting_legs_when_held: static
 leg_insertion_x:          # mm along the trunk axis from the trunk centre (anterior +), cf. Cruse 1976 segment lengths
   front: 31.0
   middle: 13.0

@@ -168,6 +168,17 @@ def trunk_held_pose(params: dict) -> list[float] | None:
     return pose
 
 
+def supporting_legs_static(params: dict) -> bool:
+    """Whether the five supporting legs are welded at their rest posture (``trunk.supporting_legs_when_held:
+    static``, only with ``trunk.held``): on a held trunk they are mechanically apart from the stepping leg
+    (the trunk does not move, and they touch neither its ground nor it), so they are drawn, not simulated."""
+    t = params.get("trunk") or {}
+    mode = t.get("supporting_legs_when_held", "jointed")
+    if mode not in ("jointed", "static"):
+        raise ValueError(f"stepping model trunk.supporting_legs_when_held must be jointed or static, got {mode!r}")
+    return mode == "static" and trunk_held_pose(params) is not None
+
+
 def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep: float = 5e-4) -> str:
     """Return the MJCF text of the six-legged model."""
     p = params or model_params()
@@ -257,11 +268,13 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
         up = np.cross(right, f)
         ET.SubElement(trunk, "camera", name=cam_name, mode="trackcom", pos=_fmt(*pos), xyaxes=_fmt(*right, *up), fovy="45")
 
+    static_support = supporting_legs_static(p)
     for side in SIDES:
         for lt in LEG_TYPES:
             name = leg_name(side, lt)
             pl = leg_params(p, lt)
             stepping = name == spec.stepping_leg
+            static = static_support and not stepping  # welded at its rest posture, drawn, not simulated
             ysign = 1.0 if side == "L" else -1.0
             # leg frame: x lateral (distal); right legs y anterior, z up; left legs y posterior.
             quat = _axis_angle_quat((0, 0, 1), ysign * math.pi / 2)
@@ -278,21 +291,25 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
             for seg, joint in zip(SEGMENTS, JOINTS):
                 length, mass = sizes[lt][seg]
                 # each segment body starts at the distal end of its parent segment
-                body = ET.SubElement(parent, "body", name=f"{name}_{seg}", pos=_fmt(offset, 0, 0))
-                k_p = pl["passive"][joint]["stiffness_mN_mm_rad"]
-                b_p = pl["passive"][joint]["damping_mN_mm_s_rad"]
-                ET.SubElement(
-                    body, "joint", name=f"{name}_{joint}", type="hinge", axis=_fmt(*axes[joint]),
-                    range=_fmt(*rng[joint]), stiffness=_fmt(k_p), springref=_fmt(rest[JOINTS.index(joint)]),
-                    damping=_fmt(b_p), limited="true", armature=_fmt(pl["armature_kg_mm2"][joint]),
-                )
+                if static:  # the hinge's rotation at the rest angle, as the jointed leg has it at its keyframe
+                    body = ET.SubElement(parent, "body", name=f"{name}_{seg}", pos=_fmt(offset, 0, 0),
+                                         quat=_fmt(*_axis_angle_quat(axes[joint], rest[JOINTS.index(joint)])))
+                else:
+                    body = ET.SubElement(parent, "body", name=f"{name}_{seg}", pos=_fmt(offset, 0, 0))
+                    k_p = pl["passive"][joint]["stiffness_mN_mm_rad"]
+                    b_p = pl["passive"][joint]["damping_mN_mm_s_rad"]
+                    ET.SubElement(
+                        body, "joint", name=f"{name}_{joint}", type="hinge", axis=_fmt(*axes[joint]),
+                        range=_fmt(*rng[joint]), stiffness=_fmt(k_p), springref=_fmt(rest[JOINTS.index(joint)]),
+                        damping=_fmt(b_p), limited="true", armature=_fmt(pl["armature_kg_mm2"][joint]),
+                    )
                 gattr = dict(
                     name=f"{name}_{seg}", type="capsule", fromto=_fmt(0, 0, 0, length, 0, 0),
                     size=_fmt(p["segment_radius"][seg]), mass=_fmt(mass * KG_PER_MG),
                 )
                 if stepping:
                     gattr["rgba"] = ".75 .25 .15 1"
-                if seg == "tibia":
+                if seg == "tibia" and not static:  # a static leg's segments are drawn only (no contacts)
                     if stepping and plate:  # grips the tread-plate, touches nothing else
                         gattr.update(contype="2", conaffinity="2", condim="3",
                                      friction=_fmt(ground["friction"], 0.005, 0.0001), solref=solref, solimp=solimp)
@@ -309,6 +326,8 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
         act = ET.SubElement(root, "actuator")
         for side in SIDES:
             for lt in LEG_TYPES:
+                if static_support and leg_name(side, lt) != spec.stepping_leg:
+                    continue
                 for m in muscles.muscle_specs(leg_name(side, lt), lt, leg_params(p, lt)):
                     ET.SubElement(act, "general", **m.mjcf_attributes())
     sens = ET.SubElement(root, "sensor")
@@ -330,6 +349,8 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
         key_q += [0.0, 0.0, z0, 1.0, 0.0, 0.0, 0.0]
     for side in SIDES:
         for lt in LEG_TYPES:
+            if static_support and leg_name(side, lt) != spec.stepping_leg:
+                continue
             key_q += [math.radians(x) for x in p["rest_posture"][lt]]
     keyframe = ET.SubElement(root, "keyframe")
     ET.SubElement(keyframe, "key", name="rest", qpos=_fmt(*key_q))
