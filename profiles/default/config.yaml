@@ -7,3 +7,6 @@ rerun-incomplete: true
 keep-going: true
 printshellcmds: true
 show-failed-logs: true
+# Snakemake's default ILP scheduler solves an integer programme (PuLP's CBC, a child process) on every pass where
+# more jobs are ready than cores are free; greedy picks by the same priorities without it (issue 16).
+scheduler: greedy

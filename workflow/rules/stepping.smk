@@ -223,6 +223,8 @@ rule stepping_robustness:
         figure_svg=RESULTS / "figures" / "stepping_robustness.svg",
     log:
         "logs/stepping/robustness.log",
+    # the longest jobs of the run, needing nothing else: started first, so that they do not run alone at the end
+    priority: 10
     conda:
         ENV
     threads: 1
@@ -254,6 +256,8 @@ rule stepping_working_point:
         ),
     log:
         "logs/stepping/working_point.log",
+    # the longest jobs of the run, needing nothing else: started first, so that they do not run alone at the end
+    priority: 10
     conda:
         ENV
     threads: 1
