@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import atexit
 import contextlib
+import gc
 import logging
 import resource
 import sys
@@ -59,6 +61,11 @@ def script_logging(log_path: str | Path | None):
                 "(start-up and imports %.2f CPU-s); peak RSS %.0f MiB, children %.0f MiB",
                 time.perf_counter() - wall0, time.process_time() - cpu0,
                 usage.ru_utime + usage.ru_stime, cpu0, _peak_rss_mib(usage), children.ru_maxrss / 1024)
+            # Every job script ends with this block, and the interpreter's shutdown then garbage-collects every
+            # object its imports made (numba, scipy, pandas, matplotlib): 0.2-0.5 CPU-s per job, more than many
+            # jobs' own work (issue 16). Freezing them at exit leaves them to the operating system; modules are
+            # still cleared, so files and handlers are closed and flushed as before (tests/test_logs.py).
+            atexit.register(gc.freeze)
         finally:
             root.removeHandler(handler)
             fh.flush()
