@@ -269,12 +269,16 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
         ET.SubElement(trunk, "camera", name=cam_name, mode="trackcom", pos=_fmt(*pos), xyaxes=_fmt(*right, *up), fovy="45")
 
     static_support = supporting_legs_static(p)
+
+    def simulated(name: str) -> bool:  # jointed, with muscles and a keyframe posture
+        return not static_support or name == spec.stepping_leg
+
     for side in SIDES:
         for lt in LEG_TYPES:
             name = leg_name(side, lt)
             pl = leg_params(p, lt)
             stepping = name == spec.stepping_leg
-            static = static_support and not stepping  # welded at its rest posture, drawn, not simulated
+            static = not simulated(name)  # welded at its rest posture, drawn only
             ysign = 1.0 if side == "L" else -1.0
             # leg frame: x lateral (distal); right legs y anterior, z up; left legs y posterior.
             quat = _axis_angle_quat((0, 0, 1), ysign * math.pi / 2)
@@ -326,7 +330,7 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
         act = ET.SubElement(root, "actuator")
         for side in SIDES:
             for lt in LEG_TYPES:
-                if static_support and leg_name(side, lt) != spec.stepping_leg:
+                if not simulated(leg_name(side, lt)):
                     continue
                 for m in muscles.muscle_specs(leg_name(side, lt), lt, leg_params(p, lt)):
                     ET.SubElement(act, "general", **m.mjcf_attributes())
@@ -349,7 +353,7 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
         key_q += [0.0, 0.0, z0, 1.0, 0.0, 0.0, 0.0]
     for side in SIDES:
         for lt in LEG_TYPES:
-            if static_support and leg_name(side, lt) != spec.stepping_leg:
+            if not simulated(leg_name(side, lt)):
                 continue
             key_q += [math.radians(x) for x in p["rest_posture"][lt]]
     keyframe = ET.SubElement(root, "keyframe")

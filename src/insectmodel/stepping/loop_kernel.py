@@ -73,7 +73,6 @@ magnitudes = njit(cache=True, error_model="numpy")(_ctl.magnitudes)
 
 
 def _build(tag):
-
     @njit(cache=True, error_model="numpy")
     def loop_(mj_step, m_ptr, d_ptr, n, ctrl_every, every, t0, sens, ctrl, qfrc, iflags, fc,
               trans_next, trans_sig, coef, na, nm, ws, F, P, rates,
