@@ -96,12 +96,17 @@ def _closure(script: Path, root: Path) -> tuple[Path, ...]:
     files = {root / "__init__.py"}
     todo = [(script, None)]
     seen_scripts = set()
+    seen_units = set()  # a unit's files depend only on the first name after the package (see _unit)
     while todo:
         path, module = todo.pop()
         if path in seen_scripts:
             continue
         seen_scripts.add(path)
         for name in _imported_names(path, module):
+            unit = name.split(".", 2)[1] if "." in name else ""
+            if unit in seen_units:
+                continue
+            seen_units.add(unit)
             for f in _unit(name, root):
                 if f not in files:
                     files.add(f)

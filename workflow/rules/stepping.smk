@@ -19,7 +19,7 @@ STEP_TABLE = {
 STEP_DIR = RESULTS / "stepping"
 # stepping.model overrides keys of src/insectmodel/data/stepping_model.yaml, which the config schema cannot
 # list: checked here, so that a misspelt key is an error naming it before any job starts
-from insectmodel.stepping.body import model_params as _stepping_model_params
+from insectmodel.stepping.model_params import model_params as _stepping_model_params
 
 _stepping_model_params(STEP["model"])
 

@@ -28,9 +28,17 @@ from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
-from scipy.stats import spearmanr
 
 from insectmodel.muscle.parameters import TABLE_4_1_COLUMNS
+
+
+def _spearmanr(x, y):
+    # scipy.stats is imported on first use: the workflow imports this module whenever Snakemake parses it
+    # (population_study_helpers.smk), where scipy.stats alone cost 0.8 CPU-s (issue 16)
+    from scipy.stats import spearmanr
+
+    return spearmanr(x, y)
+
 
 PAIRS_MODES = ("significant", "all")
 ANIMAL_PREFIX = "S"
@@ -88,7 +96,7 @@ def spearman_matrix(m: pd.DataFrame) -> pd.DataFrame:
         ok = np.isfinite(x) & np.isfinite(y)
         if ok.sum() < 3:
             raise ValueError(f"population model: fewer than 3 animals with both {cols[i]} and {cols[j]}")
-        rho = float(spearmanr(x[ok], y[ok])[0])
+        rho = float(_spearmanr(x[ok], y[ok])[0])
         out[i, j] = out[j, i] = 0.0 if not math.isfinite(rho) else rho
     return pd.DataFrame(out, index=cols, columns=cols)
 
@@ -192,7 +200,7 @@ def fit_population_model(m: pd.DataFrame, pairs: str = "significant", alpha: flo
         for i, j in itertools.combinations(range(len(parameters)), 2):
             x, y = m.iloc[:, i].to_numpy(float), m.iloc[:, j].to_numpy(float)
             ok = np.isfinite(x) & np.isfinite(y)
-            p_value = float(spearmanr(x[ok], y[ok])[1])
+            p_value = float(_spearmanr(x[ok], y[ok])[1])
             keep[i, j] = keep[j, i] = math.isfinite(p_value) and p_value < a
     r = np.where(keep, spearman_to_pearson(rho), 0.0)
     np.fill_diagonal(r, 1.0)

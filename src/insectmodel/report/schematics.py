@@ -15,32 +15,42 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Callable
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import Circle, Ellipse, FancyArrowPatch, FancyBboxPatch, Rectangle  # noqa: E402
-
-from insectmodel.plotting import PRINT_DPI, save_figure  # noqa: E402
+import numpy as np
 
 DARK = "0.25"
 LIGHT = "0.85"
 
 
-def _save(fig: plt.Figure, path: Path | str) -> Path:
+# matplotlib is imported when a schematic is drawn, not with the module: the workflow reads SCHEMATICS' keys
+# each time Snakemake parses it (every run, dry run and cluster job), and pyplot costs a third of a CPU-second
+# there (issue 16).
+def _pyplot():
+    from insectmodel.plotting import plt  # selects the Agg backend
+
+    return plt
+
+
+def _patches():
+    from matplotlib import patches
+
+    return patches
+
+
+def _save(fig, path: Path | str) -> Path:
+    from insectmodel.plotting import PRINT_DPI, save_figure
+
     return save_figure(fig, path, dpi=PRINT_DPI)  # print resolution (issue 13; was 110 dpi); PNG + SVG twin
 
 
 def _arrow(ax, p0, p1, *, dashed=False, color="k", lw=1.3, style="-|>", rad=0.0):
-    ax.add_patch(FancyArrowPatch(p0, p1, arrowstyle=style, mutation_scale=12, lw=lw, color=color,
+    ax.add_patch(_patches().FancyArrowPatch(p0, p1, arrowstyle=style, mutation_scale=12, lw=lw, color=color,
                                  linestyle="--" if dashed else "-", connectionstyle=f"arc3,rad={rad}",
                                  shrinkA=0, shrinkB=0))
 
 
 def _box(ax, xy, w, h, text, *, fc="white", ec="k", fontsize=9, color="k", round_=True):
     style = "round,pad=0.02,rounding_size=0.03" if round_ else "square,pad=0.0"
-    ax.add_patch(FancyBboxPatch(xy, w, h, boxstyle=style, fc=fc, ec=ec, lw=1.2))
+    ax.add_patch(_patches().FancyBboxPatch(xy, w, h, boxstyle=style, fc=fc, ec=ec, lw=1.2))
     ax.text(xy[0] + w / 2, xy[1] + h / 2, text, ha="center", va="center", fontsize=fontsize, color=color)
 
 
@@ -63,19 +73,19 @@ def _spring(x0, x1, y, n=6, amp=0.03):
 # ---------------------------------------------------------------------------------------------- 2.1
 def fig_2_1(path: Path | str) -> Path:
     """Key concepts of leg control: one CPG per joint (a); CPG, motor systems and sense organs (b)."""
-    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4.2))
+    fig, (a, b) = _pyplot().subplots(1, 2, figsize=(10, 4.2))
     _blank(a)
     joints = [("TC", "Pro", "Ret"), ("CT", "Lev", "Dep"), ("FT", "Ext", "Flex")]
     ys = [0.8, 0.5, 0.2]
     for (joint, s1, s2), y in zip(joints, ys):
-        a.add_patch(Ellipse((0.35, y), 0.42, 0.2, fc="white", ec="k", lw=1.3))
+        a.add_patch(_patches().Ellipse((0.35, y), 0.42, 0.2, fc="white", ec="k", lw=1.3))
         a.text(0.08, y, joint, ha="center", va="center", fontsize=11, weight="bold")
         for dx, s in ((-0.09, s1), (0.09, s2)):
-            a.add_patch(Circle((0.35 + dx, y), 0.055, fc=LIGHT, ec="k"))
+            a.add_patch(_patches().Circle((0.35 + dx, y), 0.055, fc=LIGHT, ec="k"))
             a.text(0.35 + dx, y, s, ha="center", va="center", fontsize=8)
         _arrow(a, (0.30, y + 0.02), (0.40, y + 0.02), style="<|-|>", lw=0.8)
         for dy in (0.045, -0.045):
-            a.add_patch(Rectangle((0.78, y + dy - 0.03), 0.08, 0.06, fc=DARK, ec="k"))
+            a.add_patch(_patches().Rectangle((0.78, y + dy - 0.03), 0.08, 0.06, fc=DARK, ec="k"))
             _arrow(a, (0.35 + (0.09 if dy < 0 else -0.09), y + (0.055 if dy > 0 else -0.055)),
                    (0.78, y + dy), lw=0.8)
     for y0, y1 in ((ys[0], ys[1]), (ys[1], ys[2])):
@@ -85,10 +95,10 @@ def fig_2_1(path: Path | str) -> Path:
     a.text(0.66, 0.65, "weak\ncoupling", fontsize=7, ha="left", va="center", color="0.3")
 
     _blank(b)
-    b.add_patch(Ellipse((0.3, 0.55), 0.36, 0.22, fc="white", ec="k", lw=1.3))
+    b.add_patch(_patches().Ellipse((0.3, 0.55), 0.36, 0.22, fc="white", ec="k", lw=1.3))
     b.text(0.3, 0.7, "CPG", ha="center", fontsize=10, weight="bold")
     for dx, s in ((-0.08, "A"), (0.08, "B")):
-        b.add_patch(Circle((0.3 + dx, 0.55), 0.05, fc=LIGHT, ec="k"))
+        b.add_patch(_patches().Circle((0.3 + dx, 0.55), 0.05, fc=LIGHT, ec="k"))
         b.text(0.3 + dx, 0.55, s, ha="center", va="center", fontsize=9)
     _box(b, (0.62, 0.72), 0.22, 0.1, "motor system A", fc=DARK, color="white", fontsize=8)
     _box(b, (0.62, 0.33), 0.22, 0.1, "motor system B", fc=DARK, color="white", fontsize=8)
@@ -132,7 +142,7 @@ def _quick_release_shape(t):
 def _quick_release_figure(path, title, inset_text, velocity_inset: bool) -> Path:
     t = np.linspace(0, 1.5, 6001)
     force, length, stim, t_rel = _quick_release_shape(t)
-    fig, axes = plt.subplots(3, 1, figsize=(7, 5.2), sharex=True, gridspec_kw={"height_ratios": [0.5, 1.3, 1.3]})
+    fig, axes = _pyplot().subplots(3, 1, figsize=(7, 5.2), sharex=True, gridspec_kw={"height_ratios": [0.5, 1.3, 1.3]})
     axes[0].plot(t, stim, color="0.3", lw=0.6)
     axes[0].set_ylabel("stim.")
     axes[1].plot(t, force, "k")
@@ -187,7 +197,7 @@ def fig_3_13(path: Path | str) -> Path:
 # ---------------------------------------------------------------------------------------------- 3.3
 def fig_3_3(path: Path | str) -> Path:
     """CE and PE side by side, in series with the series elastic spring SE."""
-    fig, ax = plt.subplots(figsize=(7, 3))
+    fig, ax = _pyplot().subplots(figsize=(7, 3))
     _blank(ax)
     y_top, y_bot, y_mid = 0.72, 0.32, 0.52
     ax.plot([0.05, 0.12], [y_mid, y_mid], "k", lw=1.5)
@@ -219,7 +229,7 @@ def fig_3_5(path: Path | str) -> Path:
     l_se = np.linspace(0, 1.1, 200)
     f1, f2 = 1.0, 0.36
     l1, l2 = np.sqrt(f1 / k), np.sqrt(f2 / k)  # eq 3.3: L_SE = m sqrt(F), m = 1/sqrt(k)
-    fig, ax = plt.subplots(figsize=(6, 4.2))
+    fig, ax = _pyplot().subplots(figsize=(6, 4.2))
     ax.plot(l_se, k * l_se ** 2, "k", lw=1.6, label="F = k$_3$·L$_{SE}^2$ (eq 3.2)")
     for f, ll, name in ((f1, l1, "1"), (f2, l2, "2")):
         ax.plot([0, ll], [f, f], color="0.5", ls="--", lw=0.9)
@@ -261,14 +271,14 @@ CONFIGURATIONS = {
 
 
 def fig_5_1(path: Path | str) -> Path:
-    fig, axes = plt.subplots(2, 2, figsize=(9, 4.6))
+    fig, axes = _pyplot().subplots(2, 2, figsize=(9, 4.6))
     for ax, (name, cfg) in zip(axes.flat, CONFIGURATIONS.items()):
         _blank(ax, (0, len(COMPONENTS) + 2.6), (0, len(SETTINGS) + 1.2))
         for j, comp in enumerate(COMPONENTS):
             ax.text(j + 0.5, len(SETTINGS) + 0.3, comp.replace("Fmax", "F$_{max}$"), ha="center", fontsize=9)
             for i, setting in enumerate(SETTINGS):
                 y = len(SETTINGS) - 1 - i
-                ax.add_patch(Rectangle((j + 0.1, y + 0.1), 0.8, 0.8, fc=DARK if cfg[comp] == setting else "white",
+                ax.add_patch(_patches().Rectangle((j + 0.1, y + 0.1), 0.8, 0.8, fc=DARK if cfg[comp] == setting else "white",
                                        ec="0.5"))
         for i, setting in enumerate(SETTINGS):
             ax.text(len(COMPONENTS) + 0.15, len(SETTINGS) - 1 - i + 0.5, f"{setting} settings", va="center",
@@ -298,7 +308,7 @@ def fig_5_2(path: Path | str) -> Path:
     spikes = np.zeros_like(t)
     burst_times = np.concatenate([0.05 + np.cumsum(np.full(12, 0.011)), 0.3 + np.cumsum(np.full(8, 0.016))])
     spikes[np.searchsorted(t, burst_times)] = 1.0
-    fig = plt.figure(figsize=(9, 6))
+    fig = _pyplot().figure(figsize=(9, 6))
     ax_in = fig.add_axes([0.08, 0.74, 0.84, 0.13])
     ax_in.vlines(t[spikes > 0], 0, 1, color="k", lw=0.8)
     ax_in.set_xlim(0, 0.6)

@@ -19,20 +19,16 @@ Each joint is driven by an antagonist pair of muscles (see :mod:`insectmodel.ste
 
 from __future__ import annotations
 
-import copy
 import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
-from functools import lru_cache
-from importlib import resources
-from typing import Any
 
 import mujoco
 import numpy as np
-import yaml
 
 from insectmodel import reference
 from insectmodel.stepping import muscles
+from insectmodel.stepping.model_params import _default_model_params, _merge, model_params  # noqa: F401
 
 LEG_TYPES = ("front", "middle", "hind")
 SIDES = ("L", "R")
@@ -43,40 +39,6 @@ KG_PER_MG = 1e-6
 
 def leg_name(side: str, leg_type: str) -> str:
     return f"{side}{LEG_TYPES.index(leg_type) + 1}"
-
-
-@lru_cache(maxsize=1)
-def _default_model_params() -> dict[str, Any]:
-    text = resources.files("insectmodel.data").joinpath("stepping_model.yaml").read_text()
-    return yaml.safe_load(text)
-
-
-def _merge(base: dict, over: dict, where: str = "model") -> dict:
-    out = copy.deepcopy(base)
-    for k, v in (over or {}).items():
-        # per-leg / per-condition override sets may add keys: checked when they are applied
-        if k not in out and "leg_overrides" not in where.split(".") and not where.startswith("model.condition_overrides"):
-            raise KeyError(f"stepping {where}: unknown key {k!r}; known keys: {sorted(out)}")
-        if k in out and isinstance(out[k], dict) and isinstance(v, dict) and out[k]:
-            out[k] = _merge(out[k], v, f"{where}.{k}")
-        else:
-            out[k] = copy.deepcopy(v)
-    return out
-
-
-def model_params(overrides: dict | None = None, condition: str | None = None) -> dict[str, Any]:
-    """The modelling choices (data/stepping_model.yaml) with optional overrides (config).
-
-    With `condition`, the yaml's ``condition_overrides[condition]`` are merged in first (after the
-    config's own ``condition_overrides``, if it sets any), then the other config overrides.
-    """
-    overrides = dict(overrides or {})
-    base = _default_model_params()
-    if condition is not None:
-        cond_over = _merge(base.get("condition_overrides") or {}, overrides.pop("condition_overrides", None) or {},
-                           "model.condition_overrides") if "condition_overrides" in base else {}
-        base = _merge(base, cond_over.get(condition) or {}, f"model (condition_overrides[{condition}])")
-    return _merge(base, overrides)
 
 
 PER_LEG_KEYS = ("muscle", "fmax_scale", "passive", "armature_kg_mm2")
