@@ -28,17 +28,60 @@ def svg_path(png: Path | str) -> Path:
     return Path(png).with_suffix(".svg")
 
 
+def _laid_out(fig) -> bool:
+    """Whether savefig has no layout to do: no layout engine, or the placeholder that ``fig.tight_layout()``
+    and ``set_layout_engine("none")`` leave behind (its ``execute`` does nothing)."""
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+
+    engine = fig.get_layout_engine()
+    return engine is None or isinstance(engine, PlaceHolderLayoutEngine)
+
+
+def tight_bbox(fig, dpi: float, pad_inches: float | None = None):
+    """The box (inches) that ``fig.savefig(..., dpi=dpi, bbox_inches="tight", pad_inches=pad_inches)`` crops a
+    PNG to, from the same layout pass matplotlib makes for it (Agg renderer at ``dpi``, drawing disabled)."""
+    from matplotlib import cbook  # private helpers, the ones print_figure uses (matplotlib pinned: requirements.lock)
+
+    if not _laid_out(fig):
+        raise ValueError("tight_bbox: a figure with a layout engine is laid out by savefig itself")
+    canvas = fig.canvas
+    with cbook._setattr_cm(fig, dpi=dpi), cbook._setattr_cm(canvas, _device_pixel_ratio=1, _is_saving=True):
+        renderer = canvas.get_renderer()
+        with renderer._draw_disabled():
+            fig.draw(renderer)
+        box = fig.get_tightbbox(renderer)
+    pad = matplotlib.rcParams["savefig.pad_inches"] if pad_inches in (None, "layout") else pad_inches
+    return box.padded(pad)
+
+
 def save_figure(fig, path: Path | str, dpi: float, close: bool = True, **layout) -> Path:
     """Write ``fig`` as ``path`` (PNG, ``dpi``) and as its SVG twin (:func:`svg_path`); return ``path``.
 
-    ``layout``: matplotlib's ``bbox_inches`` / ``pad_inches``, applied to both files alike."""
+    ``layout``: matplotlib's ``bbox_inches`` / ``pad_inches``, applied to both files alike.
+
+    Each file is drawn once. matplotlib's savefig first lays the whole figure out with drawing disabled (a pass
+    that costs about as much as drawing it) whenever the figure has a layout engine, which includes the
+    placeholder ``fig.tight_layout()`` leaves, or ``bbox_inches="tight"`` is asked for: twice per figure here,
+    before this was measured (issue 16). A figure with nothing left to lay out is saved without that pass, and a
+    tight box is measured once (:func:`tight_bbox`) for both files. The PNG is the same, byte for byte
+    (``tests/test_plotting.py``); the SVG is cropped to the PNG's box instead of one measured with the SVG
+    renderer's text extents (they differ by a fraction of a point)."""
     path = Path(path)
     if path.suffix.lower() != ".png":
         raise ValueError(f"save_figure: {path}: the raster file must end in .png (the SVG is written beside it)")
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi, metadata=PNG_METADATA, **layout)
-    with matplotlib.rc_context(SVG_RC):
-        fig.savefig(svg_path(path), format="svg", metadata=SVG_METADATA, **layout)
+    engine = fig.get_layout_engine()
+    if _laid_out(fig):
+        if layout.get("bbox_inches") == "tight":
+            layout = dict(layout, bbox_inches=tight_bbox(fig, dpi, layout.get("pad_inches")))
+        fig.set_layout_engine(None)
+    try:
+        fig.savefig(path, dpi=dpi, metadata=PNG_METADATA, **layout)
+        with matplotlib.rc_context(SVG_RC):
+            fig.savefig(svg_path(path), format="svg", metadata=SVG_METADATA, **layout)
+    finally:
+        if fig.get_layout_engine() is None and engine is not None:
+            fig.set_layout_engine(engine)
     if close:
         plt.close(fig)
     return path
