@@ -4,12 +4,16 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 
-from insectmodel.stepping import analysis, body, robustness, simulate
+from insectmodel.stepping import analysis
 from insectmodel.stepping.controller import CONDITIONS
+
+if TYPE_CHECKING:
+    from insectmodel.stepping import simulate
 
 STATE_TABLE_OF_CONDITION = {
     "middle_sideways": "table_2_6",
@@ -33,6 +37,8 @@ def read_tsv(path: str | Path) -> pd.DataFrame:
 
 def run_config(section: dict, condition: str, timestep_s: float | None = None, **extra) -> simulate.RunConfig:
     """RunConfig of `condition` from the config section ``stepping``."""
+    from insectmodel.stepping import simulate  # MuJoCo and numba: only the jobs that simulate import them
+
     if condition not in CONDITIONS:
         raise ValueError(f"config stepping: unknown condition {condition!r}; known: {CONDITIONS}")
     return simulate.RunConfig(
@@ -47,6 +53,8 @@ def run_config(section: dict, condition: str, timestep_s: float | None = None, *
 
 
 def run_condition(section: dict, condition: str, run_tsv, transitions_tsv, info_json, timestep_s=None, log=None):
+    from insectmodel.stepping import simulate
+
     cfg = run_config(section, condition, timestep_s)
     res = simulate.run(cfg)
     if run_tsv:
@@ -114,12 +122,16 @@ def summary(section: dict, conditions, transitions, half_dt_transitions, out_tsv
 
 
 def table_2_1(section: dict, out_tsv):
+    from insectmodel.stepping import body
+
     params = body.model_params(section.get("model") or {})
     model = body.build_model(body.BodySpec(), params)
     write_tsv(body.regenerate_table_2_1(model), out_tsv)
 
 
 def robustness_sweep(section: dict, out_tsv, tolerance_tsv, out_png):
+    from insectmodel.stepping import robustness
+
     rb = section["robustness"]
     base = run_config(section, rb["conditions"][0], duration_s=rb["duration_s"])
     st = rb["stable"]
