@@ -59,11 +59,11 @@ def save_figure(fig, path: Path | str, dpi: float, close: bool = True, **layout)
 
     ``layout``: matplotlib's ``bbox_inches`` / ``pad_inches``, applied to both files alike.
 
-    Each file is drawn once. matplotlib's savefig first lays the whole figure out with drawing disabled (a pass
-    that costs about as much as drawing it) whenever the figure has a layout engine, which includes the
-    placeholder ``fig.tight_layout()`` leaves, or ``bbox_inches="tight"`` is asked for: twice per figure here,
-    before this was measured (issue 16). A figure with nothing left to lay out is saved without that pass, and a
-    tight box is measured once (:func:`tight_bbox`) for both files. The PNG is the same, byte for byte
+    Each file is drawn once. Before drawing a file, matplotlib's savefig lays the whole figure out with drawing
+    disabled (a pass that costs about as much as the drawing) whenever the figure has a layout engine, including
+    the placeholder that ``fig.tight_layout()`` leaves, or ``bbox_inches="tight"`` is asked for: four passes for
+    a PNG and its SVG (issue 16). A figure with nothing left to lay out is saved without that pass, and a tight
+    box is measured once (:func:`tight_bbox`) for both files. The PNG is the same, byte for byte
     (``tests/test_plotting.py``); the SVG is cropped to the PNG's box instead of one measured with the SVG
     renderer's text extents (they differ by a fraction of a point)."""
     path = Path(path)
@@ -74,7 +74,8 @@ def save_figure(fig, path: Path | str, dpi: float, close: bool = True, **layout)
     if _laid_out(fig):
         if layout.get("bbox_inches") == "tight":
             layout = dict(layout, bbox_inches=tight_bbox(fig, dpi, layout.get("pad_inches")))
-        fig.set_layout_engine(None)
+        with matplotlib.rc_context({"figure.autolayout": False, "figure.constrained_layout.use": False}):
+            fig.set_layout_engine(None)  # (with either rc setting, None would pick an engine)
     try:
         fig.savefig(path, dpi=dpi, metadata=PNG_METADATA, **layout)
         with matplotlib.rc_context(SVG_RC):

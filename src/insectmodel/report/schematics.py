@@ -44,8 +44,8 @@ def _save(fig, path: Path | str) -> Path:
 
 def _arrow(ax, p0, p1, *, dashed=False, color="k", lw=1.3, style="-|>", rad=0.0):
     ax.add_patch(_patches().FancyArrowPatch(p0, p1, arrowstyle=style, mutation_scale=12, lw=lw, color=color,
-                                 linestyle="--" if dashed else "-", connectionstyle=f"arc3,rad={rad}",
-                                 shrinkA=0, shrinkB=0))
+                                            linestyle="--" if dashed else "-", connectionstyle=f"arc3,rad={rad}",
+                                            shrinkA=0, shrinkB=0))
 
 
 def _box(ax, xy, w, h, text, *, fc="white", ec="k", fontsize=9, color="k", round_=True):
@@ -278,8 +278,8 @@ def fig_5_1(path: Path | str) -> Path:
             ax.text(j + 0.5, len(SETTINGS) + 0.3, comp.replace("Fmax", "F$_{max}$"), ha="center", fontsize=9)
             for i, setting in enumerate(SETTINGS):
                 y = len(SETTINGS) - 1 - i
-                ax.add_patch(_patches().Rectangle((j + 0.1, y + 0.1), 0.8, 0.8, fc=DARK if cfg[comp] == setting else "white",
-                                       ec="0.5"))
+                ax.add_patch(_patches().Rectangle((j + 0.1, y + 0.1), 0.8, 0.8,
+                                                  fc=DARK if cfg[comp] == setting else "white", ec="0.5"))
         for i, setting in enumerate(SETTINGS):
             ax.text(len(COMPONENTS) + 0.15, len(SETTINGS) - 1 - i + 0.5, f"{setting} settings", va="center",
                     fontsize=8)
