@@ -7,8 +7,8 @@ Run (from a checkout; ``--tree`` picks the code to measure, default: this checko
 
 ``full``: copies the tracked files of ``--tree`` (``git ls-files``: no results/, logs/, .snakemake/)
 into a temporary folder and runs ``snakemake --cores N`` there from scratch.  Prints the wall time,
-the total CPU time (user + sys) of the Snakemake process itself and of its jobs, and the CPU per
-stage (rule file).  Before that it compiles the numba kernels into an empty cache folder and reports
+the total CPU time (user + sys) of the Snakemake process itself and of its jobs, the CPU per
+stage (rule file) and of the costliest rules (by script).  Before that it compiles the numba kernels into an empty cache folder and reports
 that cost separately ("compile"); the run then uses the warm cache (numba's ``cache=True``, paid once
 per machine).  Per-process CPU is recorded by a ``sitecustomize`` hook (on ``PYTHONPATH``) that
 writes each Python process's own and children's rusage at exit; jobs are attributed to a stage by
@@ -41,6 +41,7 @@ from collections import defaultdict
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parents[1]
+SCRIPTS_SHOWN = 15  # rules (by script) listed after the stages
 
 HOOK = textwrap.dedent('''
     import atexit, json, os, resource, sys, time
@@ -171,6 +172,8 @@ def full(tree: Path, cores: int, keep: bool) -> None:
     stages = stage_of_scripts(work)
     per_stage = defaultdict(float)
     per_stage_n = defaultdict(int)
+    per_script = defaultdict(float)
+    per_script_n = defaultdict(int)
     for x in recs:
         if x in main:
             continue
@@ -179,6 +182,9 @@ def full(tree: Path, cores: int, keep: bool) -> None:
         st = stages.get(name, f"other ({os.path.basename(x['argv'][0]) if x['argv'] else '?'})")
         per_stage[st] += x["self_cpu"] + x["children_cpu"]
         per_stage_n[st] += 1
+        if name:
+            per_script[name] += x["self_cpu"] + x["children_cpu"]
+            per_script_n[name] += 1
     jobs = total - smk_self
     print(f"wall {wall:.1f} s; total CPU {total:.1f} s = Snakemake process {smk_self:.1f} s + jobs {jobs:.1f} s "
           f"({sum(per_stage_n.values())} job processes)")
@@ -187,6 +193,9 @@ def full(tree: Path, cores: int, keep: bool) -> None:
         print(f"  {st:32s} {per_stage[st]:8.1f}  ({per_stage_n[st]})")
     attributed = sum(per_stage.values())
     print(f"  {'(not attributed)':32s} {jobs - attributed:8.1f}")
+    print(f"largest rules' scripts (CPU-s, jobs, CPU-s per job; {SCRIPTS_SHOWN} of {len(per_script)}):")
+    for name in sorted(per_script, key=per_script.get, reverse=True)[:SCRIPTS_SHOWN]:
+        print(f"  {name:32s} {per_script[name]:8.1f}  ({per_script_n[name]}, {per_script[name] / per_script_n[name]:.2f})")
     if not keep:
         shutil.rmtree(tmp, ignore_errors=True)
     else:
