@@ -27,3 +27,12 @@ def test_parsing_the_workflow_imports_no_plotting_simulation_or_statistics_libra
     assert "insectmodel.rawdata" in imported  # -X importtime reported the helpers' imports
     heavy = sorted(m for m in imported if m in HEAVY)
     assert heavy == [], f"parsing the workflow imports {heavy}"
+
+
+def test_the_stepping_table_and_figure_jobs_load_no_simulator():
+    """stepping_state_table, stepping_summary and stepping_figure import stepping.pipeline only to read tables
+    (and to draw): MuJoCo and the compiled stepping loop are imported by the functions that simulate."""
+    code = ("import sys; from insectmodel.stepping import pipeline; "
+            "print(sorted(m for m in ('mujoco', 'numba', 'insectmodel.stepping.simulate') if m in sys.modules))")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, check=True)
+    assert proc.stdout.strip() == "[]", proc.stdout
