@@ -77,8 +77,9 @@ def test_tight_png_is_matplotlibs_own_and_the_svg_has_its_box(tmp_path, kind, dp
     svg = (tmp_path / "ours.svg").read_text()
     width, height = (float(re.search(rf'{a}="([0-9.]+)pt"', svg).group(1)) for a in ("width", "height"))
     assert width == pytest.approx(box.width * 72, abs=0.01) and height == pytest.approx(box.height * 72, abs=0.01)
-    full = _figure(kind)
-    assert box.width < full.get_figwidth() + 1.0  # a real crop/extension, not the whole canvas by accident
+    full = _figure(kind)  # the box is a real crop or extension, not the canvas by accident
+    canvas = (0.0, 0.0, full.get_figwidth(), full.get_figheight())
+    assert max(abs(a - b) for a, b in zip(box.bounds, canvas)) > 0.02, (box.bounds, canvas)
     plt.close(full)
 
 
