@@ -31,15 +31,6 @@ import pandas as pd
 
 from insectmodel.muscle.parameters import TABLE_4_1_COLUMNS
 
-
-def _spearmanr(x, y):
-    # scipy.stats is imported on first use: the workflow imports this module whenever Snakemake parses it
-    # (population_study_helpers.smk), where scipy.stats alone cost 0.8 CPU-s (issue 16)
-    from scipy.stats import spearmanr
-
-    return spearmanr(x, y)
-
-
 PAIRS_MODES = ("significant", "all")
 ANIMAL_PREFIX = "S"
 
@@ -89,6 +80,10 @@ def nearest_correlation(a: np.ndarray, min_eigenvalue: float = 1e-6, max_iter: i
 
 def spearman_matrix(m: pd.DataFrame) -> pd.DataFrame:
     """Spearman rank correlation of every pair of columns of ``m`` over the rows where both are finite."""
+    # here, not at the top: Snakemake imports this module whenever it parses the workflow
+    # (population_study_helpers.smk), where scipy.stats alone cost 0.8 CPU-s (issue 16)
+    from scipy.stats import spearmanr
+
     cols = list(m.columns)
     out = np.eye(len(cols))
     for i, j in itertools.combinations(range(len(cols)), 2):
@@ -96,7 +91,7 @@ def spearman_matrix(m: pd.DataFrame) -> pd.DataFrame:
         ok = np.isfinite(x) & np.isfinite(y)
         if ok.sum() < 3:
             raise ValueError(f"population model: fewer than 3 animals with both {cols[i]} and {cols[j]}")
-        rho = float(_spearmanr(x[ok], y[ok])[0])
+        rho = float(spearmanr(x[ok], y[ok])[0])
         out[i, j] = out[j, i] = 0.0 if not math.isfinite(rho) else rho
     return pd.DataFrame(out, index=cols, columns=cols)
 
@@ -169,6 +164,8 @@ def fit_population_model(m: pd.DataFrame, pairs: str = "significant", alpha: flo
     """The population model of the animals x parameters matrix ``m`` (e.g. from
     :func:`insectmodel.population.tables.parameter_matrix`). A parameter a fit did not give (NaN) is left out of
     that parameter's marginal and of its pairs' rank correlations; at least three animals per parameter."""
+    from scipy.stats import spearmanr  # here, not at the top: see spearman_matrix
+
     if pairs not in PAIRS_MODES:
         raise ValueError(f"population model: pairs must be one of {', '.join(PAIRS_MODES)}, got {pairs!r}")
     missing = [p for p in parameters if p not in m.columns]
@@ -200,7 +197,7 @@ def fit_population_model(m: pd.DataFrame, pairs: str = "significant", alpha: flo
         for i, j in itertools.combinations(range(len(parameters)), 2):
             x, y = m.iloc[:, i].to_numpy(float), m.iloc[:, j].to_numpy(float)
             ok = np.isfinite(x) & np.isfinite(y)
-            p_value = float(_spearmanr(x[ok], y[ok])[1])
+            p_value = float(spearmanr(x[ok], y[ok])[1])
             keep[i, j] = keep[j, i] = math.isfinite(p_value) and p_value < a
     r = np.where(keep, spearman_to_pearson(rho), 0.0)
     np.fill_diagonal(r, 1.0)
