@@ -10,7 +10,10 @@ into a temporary folder and runs ``snakemake --cores N`` there from scratch.  Pr
 the total CPU time (user + sys) of the Snakemake process itself and of its jobs, the CPU per
 stage (rule file) and of the costliest rules (by script).  Before that it compiles the numba kernels into an empty cache folder and reports
 that cost separately ("compile"); the run then uses the warm cache (numba's ``cache=True``, paid once
-per machine).  Per-process CPU is recorded by a ``sitecustomize`` hook (on ``PYTHONPATH``) that
+per machine).  Last, the stepping physics: MuJoCo steps and the CPU of the loops that took them,
+per model (``insectmodel.stepping.simulate.PHYSICS_TALLY`` of each job process), and the floor they
+set with the cheapest job's start-up cost: the CPU and wall no change outside MuJoCo's step can go
+below with this content.  Per-process CPU is recorded by a ``sitecustomize`` hook (on ``PYTHONPATH``) that
 writes each Python process's own and children's rusage at exit; jobs are attributed to a stage by
 their script name (``workflow/scripts/<name>.py`` -> the ``.smk`` file that names it).
 
@@ -42,6 +45,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parents[1]
 SCRIPTS_SHOWN = 15  # rules (by script) listed after the stages
+SCRIPT_RE = re.compile(r"tmp[^.]*\.([A-Za-z0-9_]+)\.py$")  # a job script as Snakemake runs it (.snakemake/scripts/)
 
 HOOK = textwrap.dedent('''
     import atexit, json, os, resource, sys, time
@@ -52,6 +56,9 @@ HOOK = textwrap.dedent('''
             c = resource.getrusage(resource.RUSAGE_CHILDREN)
             rec = {"pid": os.getpid(), "ppid": os.getppid(), "argv": sys.argv[:3],
                    "self_cpu": s.ru_utime + s.ru_stime, "children_cpu": c.ru_utime + c.ru_stime}
+            sim = sys.modules.get("insectmodel.stepping.simulate")
+            if sim is not None and getattr(sim, "PHYSICS_TALLY", None):
+                rec["physics"] = sim.PHYSICS_TALLY
             with open(_log, "a") as fh:
                 fh.write(json.dumps(rec) + "\\n")
         atexit.register(_write)
@@ -177,7 +184,7 @@ def full(tree: Path, cores: int, keep: bool) -> None:
     for x in recs:
         if x in main:
             continue
-        m = re.search(r"tmp[^.]*\.([A-Za-z0-9_]+)\.py$", x["argv"][0]) if x["argv"] else None
+        m = SCRIPT_RE.search(x["argv"][0]) if x["argv"] else None
         name = m.group(1) if m else None
         st = stages.get(name, f"other ({os.path.basename(x['argv'][0]) if x['argv'] else '?'})")
         per_stage[st] += x["self_cpu"] + x["children_cpu"]
@@ -196,10 +203,39 @@ def full(tree: Path, cores: int, keep: bool) -> None:
     print(f"largest rules' scripts (CPU-s, jobs, CPU-s per job; {SCRIPTS_SHOWN} of {len(per_script)}):")
     for name in sorted(per_script, key=per_script.get, reverse=True)[:SCRIPTS_SHOWN]:
         print(f"  {name:32s} {per_script[name]:8.1f}  ({per_script_n[name]}, {per_script[name] / per_script_n[name]:.2f})")
+    scripts = [x for x in recs if x not in main and x["argv"] and SCRIPT_RE.search(x["argv"][0])]
+    print_physics_floor(recs, scripts, jobs, cores)
     if not keep:
         shutil.rmtree(tmp, ignore_errors=True)
     else:
         print(f"kept {tmp}")
+
+
+def print_physics_floor(recs: list[dict], job_recs: list[dict], jobs_cpu: float, cores: int) -> None:
+    """The stepping physics of the run (``simulate.PHYSICS_TALLY`` of every job process) and the CPU and
+    wall no change outside MuJoCo's step can go below with this content and these jobs."""
+    tally: dict[str, list] = defaultdict(lambda: [0, 0.0, 0, 0.0])
+    for x in recs:
+        for kind, row in (x.get("physics") or {}).items():
+            tally[kind] = [a + b for a, b in zip(tally[kind], row)]
+    if not tally:
+        print("stepping physics: none recorded")
+        return
+    print("stepping physics (MuJoCo steps; CPU-s of the loops; us per step where the loop was already loaded):")
+    est = 0.0
+    for kind in sorted(tally, key=lambda k: -tally[k][1]):
+        steps, cpu, wsteps, wcpu = tally[kind]
+        per = wcpu / wsteps if wsteps else cpu / steps
+        est += steps * per
+        print(f"  {kind:10s} {steps / 1e6:7.2f} M steps {cpu:8.1f} CPU-s  {1e6 * per:6.1f} us/step")
+    steps = sum(r[0] for r in tally.values())
+    # the cheapest job script of the run: interpreter, Snakemake's script preamble and imports
+    floor_job = min((x["self_cpu"] + x["children_cpu"] for x in job_recs), default=0.0)
+    floor = est + floor_job * len(job_recs)
+    print(f"  total {steps / 1e6:.2f} M steps, {est:.1f} CPU-s at the loaded loops' cost per step "
+          f"({100 * est / jobs_cpu:.0f} % of the jobs' CPU)")
+    print(f"floor: physics {est:.1f} + {len(job_recs)} job scripts x {floor_job:.2f} CPU-s (the cheapest one) = "
+          f"{floor:.1f} CPU-s, {floor / cores:.1f} s wall on {cores} cores if nothing else cost anything")
 
 
 def make_animals(raw: Path, template: Path, committed: list[str], n: int) -> list[str]:

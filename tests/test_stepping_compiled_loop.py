@@ -72,3 +72,24 @@ def test_engine_choice_is_checked():
         simulate.run(cfg, engine="fortran")
     with pytest.raises(ValueError, match="takes no callback"):
         simulate.run(cfg, callback=lambda m, d: None, engine="compiled")
+
+
+def test_the_physics_tally_counts_every_mujoco_step_of_both_engines(monkeypatch):
+    """The benchmark's physics floor (bench_reproduction.py, issue 16) sums this tally: every step of the
+    settling phase and of the run, per model, in either engine, and the holder's free stand."""
+    monkeypatch.setattr(simulate, "PHYSICS_TALLY", {})
+    cfg = simulate.RunConfig("middle_sideways", duration_s=0.3, timestep_s=2.5e-4)
+    for engine in ("python", "compiled"):
+        simulate.run(cfg, engine=engine)
+    (kind, (steps, _, warm_steps, _)), = simulate.PHYSICS_TALLY.items()
+    assert (kind, steps) == ("nv26", 2 * (2000 + 1200))
+    assert warm_steps >= 2 * 2000 + 1200  # not warm: only a compiled loop's first call in a process
+    monkeypatch.setattr(simulate, "PHYSICS_TALLY", {})
+    front = simulate.RunConfig("front_forward", duration_s=0.2)
+    res = simulate.run(front)  # the holder first lets the free model stand 0.5 s, then the held one settles 0.5 s
+    held = simulate.setup(front).model.nv  # a second free stand
+    assert sorted(simulate.PHYSICS_TALLY) == sorted([f"nv{held}", "nv24"])
+    assert simulate.PHYSICS_TALLY[f"nv{held}"][0] == 1000 + res.n_steps == 1400
+    assert simulate.PHYSICS_TALLY["nv24"][0] == 2 * 1000
+    for kind, (steps, cpu, warm_steps, warm_cpu) in simulate.PHYSICS_TALLY.items():
+        assert 0 < warm_steps <= steps and 0 < warm_cpu <= cpu, kind

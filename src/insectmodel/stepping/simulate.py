@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import copy
 import math
+import time
 from dataclasses import dataclass, field
 
 import mujoco
@@ -37,6 +38,23 @@ from insectmodel.stepping.controller import CONDITION_LEG, MIRROR_DEG, StepContr
 from insectmodel.stepping.muscles import MUSCLE_NAMES
 
 DEG = 180.0 / math.pi
+
+# The stepping physics this process has run, per kind of loop ("nv<degrees of freedom>", "+hill" with
+# the plug-in Hill extensor): [MuJoCo steps, CPU-s of the loops that took them (mj_step, controller,
+# extensor muscle), and the same two for the calls that did not first load the compiled loop from
+# numba's cache].  Read at exit by benchmarks/bench_reproduction.py (issue 16): the part of a run's
+# CPU that the simulated time sets.
+PHYSICS_TALLY: dict[str, list] = {}
+
+
+def _tally(model: mujoco.MjModel, steps: int, cpu0: float, hill: bool = False, warm: bool = True) -> None:
+    cpu = time.process_time() - cpu0
+    row = PHYSICS_TALLY.setdefault(f"nv{model.nv}" + ("+hill" if hill else ""), [0, 0.0, 0, 0.0])
+    row[0] += int(steps)
+    row[1] += cpu
+    if warm:
+        row[2] += int(steps)
+        row[3] += cpu
 
 
 @dataclass(frozen=True)
@@ -100,8 +118,11 @@ def hold_trunk_where_it_stands(params: dict, leg: str, timestep_s: float) -> dic
     d = mujoco.MjData(m)
     mujoco.mj_resetDataKeyframe(m, d, 0)
     d.ctrl[:] = hold_controls(m, free)
-    for _ in range(int(round(free["settle_s"] / m.opt.timestep))):
+    n = int(round(free["settle_s"] / m.opt.timestep))
+    cpu0 = time.process_time()
+    for _ in range(n):
         mujoco.mj_step(m, d)
+    _tally(m, n, cpu0)
     bid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk")
     out = copy.deepcopy(params)
     out["trunk"] = {**(out.get("trunk") or {}), "held_pose": [float(x) for x in (*d.xpos[bid], *d.xquat[bid])]}
@@ -200,8 +221,10 @@ def settle(s: Setup):
     m, d = s.model, s.data
     d.ctrl[:] = s.hold_ctrl
     n = int(round(s.params["settle_s"] / m.opt.timestep))
+    cpu0 = time.process_time()
     for _ in range(n):
         mujoco.mj_step(m, d)
+    _tally(m, n, cpu0)
 
 
 ENGINES = ("compiled", "python")
@@ -217,8 +240,6 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
     ``engine``: ``"compiled"`` (:mod:`insectmodel.stepping.loop_kernel`, the default without a callback)
     or ``"python"`` (the reference loop below, the default with a callback); both give identical results.
     """
-    import time
-
     engine = engine or ("python" if callback else "compiled")
     if engine not in ENGINES:
         raise ValueError(f"stepping engine must be one of {ENGINES}, got {engine!r}")
@@ -261,7 +282,7 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
     gvf = None
     mj_step = mujoco.mj_step
     ext_step = ext.step if ext is not None else None
-    w0 = time.perf_counter()
+    w0, cpu0 = time.perf_counter(), time.process_time()
     j = 0
     for k in range(n):
         if k % ctrl_every == 0:
@@ -313,6 +334,7 @@ def run(cfg: RunConfig, s: Setup | None = None, callback=None, callback_interval
             ext_step()  # muscle state over [t, t + dt], its torque applied during this mj_step
         mj_step(m, d)
     wall = time.perf_counter() - w0
+    _tally(m, n, cpu0, hill=ext is not None)
     return _result(cfg, s, ext, rec_f[:j], rec_state, trans, n, wall)
 
 
@@ -339,8 +361,6 @@ def _noise_blocks(cfg: RunConfig, s: Setup, n_updates: int, chunk: int = 8192):
 def _run_compiled(cfg: RunConfig, s: Setup, ext, n: int, every: int, ctrl_every: int, gc_collision: bool,
                   noisy_a: bool, noisy_m: bool, na: np.ndarray, nm: np.ndarray) -> RunResult:
     """:func:`run`'s loop in :mod:`insectmodel.stepping.loop_kernel` (same operations, same order)."""
-    import time
-
     from insectmodel.stepping import hill_kernels as hk
     from insectmodel.stepping import loop_kernel as lk
 
@@ -380,12 +400,14 @@ def _run_compiled(cfg: RunConfig, s: Setup, ext, n: int, every: int, ctrl_every:
     tr_time = np.empty(n_updates)
     tr_from, tr_to, tr_sig = (np.empty(n_updates, dtype=np.int64) for _ in range(3))
     t0 = d.time
-    w0 = time.perf_counter()
+    warm = bool(lk.loop.signatures)  # else this call loads the loop from numba's cache first
+    w0, cpu0 = time.perf_counter(), time.process_time()
     j, nt, u, state, last_sig, t_end, level, rate = lk.loop(
         lk.MJ_STEP, m._address, d._address, n, ctrl_every, every, t0, d.sensordata, d.ctrl, d.qfrc_applied,
         iflags, fc, nxt, sig, coef, na, nm, ws, F, P, rates, rec_f, rec_state, ext_rows, tr_time, tr_from, tr_to,
         tr_sig)
     wall = time.perf_counter() - w0
+    _tally(m, n, cpu0, hill=ext is not None, warm=warm)
     if t_end != d.time:  # MuJoCo reset the data (an unstable step) or advanced time otherwise
         raise RuntimeError(f"stepping {cfg.condition}: compiled loop time {t_end!r} != MjData.time {d.time!r}")
     ctl.state = states[state]
