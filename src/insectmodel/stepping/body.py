@@ -231,6 +231,7 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
         ET.SubElement(trunk, "camera", name=cam_name, mode="trackcom", pos=_fmt(*pos), xyaxes=_fmt(*right, *up), fovy="45")
 
     static_support = supporting_legs_static(p)
+    per_leg = {lt: leg_params(p, lt) for lt in LEG_TYPES}  # merged once per leg type, not per leg
 
     def simulated(name: str) -> bool:  # jointed, with muscles and a keyframe posture
         return not static_support or name == spec.stepping_leg
@@ -238,7 +239,7 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
     for side in SIDES:
         for lt in LEG_TYPES:
             name = leg_name(side, lt)
-            pl = leg_params(p, lt)
+            pl = per_leg[lt]
             stepping = name == spec.stepping_leg
             static = not simulated(name)  # welded at its rest posture, drawn only
             ysign = 1.0 if side == "L" else -1.0
@@ -294,7 +295,7 @@ def build_mjcf(spec: BodySpec = BodySpec(), params: dict | None = None, timestep
             for lt in LEG_TYPES:
                 if not simulated(leg_name(side, lt)):
                     continue
-                for m in muscles.muscle_specs(leg_name(side, lt), lt, leg_params(p, lt)):
+                for m in muscles.muscle_specs(leg_name(side, lt), lt, per_leg[lt]):
                     ET.SubElement(act, "general", **m.mjcf_attributes())
     sens = ET.SubElement(root, "sensor")
     leg = spec.stepping_leg

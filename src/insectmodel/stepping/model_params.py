@@ -21,15 +21,21 @@ def _default_model_params() -> dict[str, Any]:
 
 
 def _merge(base: dict, over: dict, where: str = "model") -> dict:
-    out = copy.deepcopy(base)
+    """A new dict: ``base`` with ``over`` merged in, recursively; neither argument is modified.
+
+    Each value is copied once (a sub-dict that is merged is not first copied whole, as a deepcopy of
+    ``base`` would: ``setup`` merges per leg and per run, issue 16).  Key order is ``base``'s, new keys after."""
+    merged = {}
     for k, v in (over or {}).items():
         # per-leg / per-condition override sets may add keys: checked when they are applied
-        if k not in out and "leg_overrides" not in where.split(".") and not where.startswith("model.condition_overrides"):
-            raise KeyError(f"stepping {where}: unknown key {k!r}; known keys: {sorted(out)}")
-        if k in out and isinstance(out[k], dict) and isinstance(v, dict) and out[k]:
-            out[k] = _merge(out[k], v, f"{where}.{k}")
+        if k not in base and "leg_overrides" not in where.split(".") and not where.startswith("model.condition_overrides"):
+            raise KeyError(f"stepping {where}: unknown key {k!r}; known keys: {sorted(base)}")
+        if k in base and isinstance(base[k], dict) and isinstance(v, dict) and base[k]:
+            merged[k] = _merge(base[k], v, f"{where}.{k}")
         else:
-            out[k] = copy.deepcopy(v)
+            merged[k] = copy.deepcopy(v)
+    out = {k: merged[k] if k in merged else copy.deepcopy(v) for k, v in base.items()}
+    out.update((k, v) for k, v in merged.items() if k not in base)
     return out
 
 
