@@ -40,3 +40,11 @@ def test_sideways_stance_ends_early_under_angle_noise():
     # the first noisy sample past the threshold ends the phase: both ends move towards each other
     assert noisy["gamma_at_stance_end"] < 100.0 and noisy["gamma_at_swing_end"] > 74.0
     assert noisy["period_mean_s"] < 0.7 * quiet["period_mean_s"]
+    # counted by physical steps (lift-off to lift-off) the step itself shortens, so the state-based cycle
+    # count is not what fails: one lift-off per stance, quiet and noisy
+    assert quiet["lift_offs"] == quiet["stances"] and noisy["lift_offs"] == noisy["stances"]
+    assert quiet["step_period_mean_s"] == pytest.approx(quiet["period_mean_s"], rel=1e-6)
+    assert noisy["step_period_mean_s"] < 0.7 * quiet["step_period_mean_s"]
+    assert noisy["step_excursion_deg"] < 0.75 * quiet["step_excursion_deg"]
+    # the premature swing EL -> FL: none without noise; with it, after every stance end at the next update
+    assert quiet["el_to_fl"] == 0 and noisy["el_to_fl_next_update"] == noisy["stances"]

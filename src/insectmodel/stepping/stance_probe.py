@@ -158,13 +158,20 @@ def probe(name: str, duration_s: float = 4.0, timestep_s: float = 5e-4, start_s:
 
 
 def sideways_noise_shift(levels=(0.0, 0.02, 0.05), seed: int = 11, duration_s: float = 12.0,
-                         start_s: float = 1.0) -> list[dict]:
+                         start_s: float = 1.0, control_interval_s: float = 5e-4) -> list[dict]:
     """The sideways leg under relative angle noise: cycles, period, coordination, and the true (not sensed) FT
-    angle at each stance end (FD -> EL; AR 105 deg) and swing end (EL -> ED; FT pos ext 70 deg)."""
+    angle at each stance end (FD -> EL; AR 105 deg) and swing end (EL -> ED; FT pos ext 70 deg).
+
+    The same run counted by its physical steps, not by the controller's states: ``lift_offs`` (ground contact
+    lost, after `start_s`), the lift-off to lift-off period (``step_period_mean_s``, ``step_period_cv``) and
+    the FT excursion per step; and the EL -> FL switches (``el_to_fl``), with how many come at the very next
+    control update after a stance end (``el_to_fl_next_update``: the stance ended on one noisy sample, and
+    the memoryless controller reads the next sample below AR with the tarsus still on the plate)."""
     cond = "middle_sideways"
     rows = []
     for level in levels:
-        cfg = simulate.RunConfig(cond, duration_s, record_interval_s=5e-4, angle_noise_rel=float(level), seed=seed)
+        cfg = simulate.RunConfig(cond, duration_s, record_interval_s=5e-4, angle_noise_rel=float(level), seed=seed,
+                                 control_interval_s=float(control_interval_s))
         res = simulate.run(cfg)
         tr, tb = res.transitions, res.table
         late = tr[tr.time_s >= start_s]
@@ -172,10 +179,24 @@ def sideways_noise_shift(levels=(0.0, 0.02, 0.05), seed: int = 11, duration_s: f
         t, g = tb.time_s.to_numpy(), tb.gamma_deg.to_numpy()
         st = np.interp(late[(late.from_state == "FD") & (late.to_state == "EL")].time_s.to_numpy(), t, g)
         sw = np.interp(late[(late.from_state == "EL") & (late.to_state == "ED")].time_s.to_numpy(), t, g)
-        rows.append(dict(level=float(level), seed=seed, cycles=s["cycles"], period_mean_s=s["period_mean_s"],
+        gc = tb.ground_contact.to_numpy().astype(bool)
+        off = np.flatnonzero(gc[:-1] & ~gc[1:]) + 1
+        off = off[t[off] >= start_s]
+        periods = np.diff(t[off])
+        excursion = [g[a:b].max() - g[a:b].min() for a, b in zip(off[:-1], off[1:])]
+        stance_end = late[(late.from_state == "FD") & (late.to_state == "EL")].time_s.to_numpy()
+        el_fl = late[(late.from_state == "EL") & (late.to_state == "FL")].time_s.to_numpy()
+        prev_end = stance_end[np.clip(np.searchsorted(stance_end, el_fl) - 1, 0, None)] if len(stance_end) else el_fl
+        next_update = int(np.sum(np.isclose(el_fl - prev_end, cfg.control_interval_s, atol=1e-9)))
+        rows.append(dict(level=float(level), seed=seed, control_interval_s=float(control_interval_s),
+                         cycles=s["cycles"], period_mean_s=s["period_mean_s"],
                          coordination=s["coordination"], stances=int(len(st)),
                          gamma_at_stance_end=float(st.mean()), gamma_at_stance_end_sd=float(st.std()),
-                         gamma_at_swing_end=float(sw.mean())))
+                         gamma_at_swing_end=float(sw.mean()),
+                         lift_offs=int(len(off)), step_period_mean_s=float(periods.mean()),
+                         step_period_cv=float(periods.std(ddof=1) / periods.mean()),
+                         step_excursion_deg=float(np.mean(excursion)),
+                         el_to_fl=int(len(el_fl)), el_to_fl_next_update=next_update))
     return rows
 
 
