@@ -4,6 +4,7 @@ every update interval, and the sideways leg's 5 % angle-noise verdict depends on
 but not on the update interval of a noise with a fixed correlation time."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -63,3 +64,34 @@ def test_sideways_angle_noise_verdict_depends_on_the_white_noise_update_interval
     a, b = row(2.5e-4, 0.01), row(1e-3, 0.01)
     assert a.coordination == 1.0 and b.coordination == 1.0
     assert abs(a.cycle_fraction - b.cycle_fraction) <= 0.15
+
+
+def test_the_study_runs_every_variant_at_the_physics_step_it_is_given():
+    base = simulate.RunConfig("middle_sideways", 1.5)
+    assert noise_sampling.variant_config(base, 1e-3, 0.0).timestep_s == noise_sampling.TIMESTEP_S
+    assert noise_sampling.variant_config(base, 1e-3, 0.0, timestep_s=5e-4).timestep_s == 5e-4
+    st = dict(min_conformity=0.8, max_period_cv=0.1, min_cycle_fraction=0.5, max_cycle_fraction=1.5)
+    t = noise_sampling.study(base, ["middle_sideways"], {"angle": [0.0]}, [11], st, 0.5,
+                             variants=[("white, update 1 ms", 1e-3, 0.0)], timestep_s=5e-4)
+    assert list(t.timestep_s) == [5e-4] and list(t.control_interval_s) == [1e-3]
+    # an update interval that is no whole multiple of the physics step is refused, naming the variant
+    with pytest.raises(ValueError, match="'white, update 0.25 ms'.*not a whole multiple"):
+        noise_sampling.study(base, ["middle_sideways"], {"angle": [0.0]}, [11], st, 0.5,
+                             variants=[("white, update 0.25 ms", 2.5e-4, 0.0)], timestep_s=5e-4)
+
+
+def test_the_command_line_leaves_out_and_names_the_updates_faster_than_its_physics_step(tmp_path, capsys, monkeypatch):
+    calls = {}
+
+    def fake_study(base, conditions, levels, seeds, stable, start_s, variants, processes, timestep_s):
+        calls.update(variants=[v[0] for v in variants], timestep_s=timestep_s)
+        import pandas as pd
+        return pd.DataFrame(dict(variant=[], condition=[], noise=[], level=[], seed=[], stable=[], strict_stable=[],
+                                 cycle_fraction=[], coordination=[], period_cv=[]))
+
+    monkeypatch.setattr(noise_sampling, "study", fake_study)
+    config = Path(__file__).resolve().parents[1] / "config" / "config.yaml"
+    noise_sampling.main(["--config", str(config), "--timestep-s", "5e-4", "--white-only"])
+    assert calls["timestep_s"] == 5e-4
+    assert calls["variants"] == ["white, update 0.5 ms (default)", "white, update 1 ms", "white, update 2 ms"]
+    assert "left out (update interval below the 0.0005 s physics step): white, update 0.25 ms" in capsys.readouterr().out

@@ -12,9 +12,11 @@ discretised so that its statistics are the same at every update interval.
 
 :func:`study` runs the robustness sweep (:func:`robustness.sweep`, the criteria of ``stepping: robustness:
 stable``) at the thesis's levels for each sampling variant of :data:`VARIANTS`, every run at the same physics
-step (0.25 ms), so that only the control interval and the noise's correlation time change.
+step (0.25 ms by default, ``--timestep-s``), so that only the control interval and the noise's correlation time
+change.
 
-``python -m insectmodel.stepping.noise_sampling [--config config/config.yaml] [--out X.tsv]`` writes the table
+``python -m insectmodel.stepping.noise_sampling [--config config/config.yaml] [--out X.tsv] [--timestep-s 5e-4]
+[--white-only]`` writes the table
 and prints the summary that docs/stepping.md ("Noise sampling") quotes (~250 runs of 12 s, a few CPU minutes,
 on demand; not part of the default workflow).
 """
@@ -47,31 +49,39 @@ VARIANTS: list[tuple[str, float, float]] = [
 ]
 
 
-def variant_config(base: simulate.RunConfig, control_interval_s: float, tau_s: float) -> simulate.RunConfig:
+def variant_config(base: simulate.RunConfig, control_interval_s: float, tau_s: float,
+                   timestep_s: float = TIMESTEP_S) -> simulate.RunConfig:
     """`base` at the study's physics step with this control interval and noise correlation time."""
     over = {"angle_noise_correlation_s": float(tau_s), "activation_noise_correlation_s": float(tau_s)}
-    return replace(base, timestep_s=TIMESTEP_S, control_interval_s=float(control_interval_s),
+    return replace(base, timestep_s=float(timestep_s), control_interval_s=float(control_interval_s),
                    model_overrides={**(base.model_overrides or {}), **over})
 
 
 def _one(args) -> pd.DataFrame:
-    name, ci, tau, base, cond, levels, seeds, st, start_s = args
-    t = robustness.sweep(variant_config(base, ci, tau), [cond], levels, seeds, st["min_conformity"],
+    name, ci, tau, base, cond, levels, seeds, st, start_s, timestep_s = args
+    t = robustness.sweep(variant_config(base, ci, tau, timestep_s), [cond], levels, seeds, st["min_conformity"],
                          st["max_period_cv"], st["min_cycle_fraction"], start_s=start_s,
                          max_cycle_fraction=float(st.get("max_cycle_fraction", float("inf"))))
-    return t.assign(variant=name, control_interval_s=ci, noise_correlation_s=tau)
+    return t.assign(variant=name, timestep_s=timestep_s, control_interval_s=ci, noise_correlation_s=tau)
 
 
 def study(base: simulate.RunConfig, conditions, levels: dict, seeds, stable: dict, start_s: float,
-          variants=VARIANTS, processes: int = 1) -> pd.DataFrame:
-    """Every (variant, condition, noise, level, seed) run of the robustness sweep, with both verdicts."""
-    jobs = [(n, ci, tau, base, c, levels, list(seeds), stable, start_s) for n, ci, tau in variants for c in conditions]
+          variants=VARIANTS, processes: int = 1, timestep_s: float = TIMESTEP_S) -> pd.DataFrame:
+    """Every (variant, condition, noise, level, seed) run of the robustness sweep, with both verdicts, every run
+    at the physics step `timestep_s` (each variant's control interval must be a whole multiple of it)."""
+    for n, ci, _ in variants:
+        ratio = ci / timestep_s
+        if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
+            raise ValueError(f"noise sampling variant {n!r}: control interval {ci} s is not a whole multiple of "
+                             f"the physics step {timestep_s} s")
+    jobs = [(n, ci, tau, base, c, levels, list(seeds), stable, start_s, timestep_s)
+            for n, ci, tau in variants for c in conditions]
     if processes > 1:
         with mp.get_context("spawn").Pool(processes) as pool:
             parts = pool.map(_one, jobs)
     else:
         parts = [_one(j) for j in jobs]
-    cols = ["variant", "control_interval_s", "noise_correlation_s"]
+    cols = ["variant", "timestep_s", "control_interval_s", "noise_correlation_s"]
     out = pd.concat(parts, ignore_index=True)
     return out[cols + [c for c in out.columns if c not in cols]]
 
@@ -91,6 +101,9 @@ def main(argv=None):
     ap.add_argument("--config", default="config/config.yaml")
     ap.add_argument("--out", default=None, help="write the run table here (TSV)")
     ap.add_argument("--processes", type=int, default=2)
+    ap.add_argument("--timestep-s", type=float, default=TIMESTEP_S,
+                    help=f"physics step of every run (default {TIMESTEP_S}; the production runs use 5e-4)")
+    ap.add_argument("--white-only", action="store_true", help="only the white-noise variants")
     a = ap.parse_args(argv)
     cfg = yaml.safe_load(Path(a.config).read_text())["stepping"]
     rb = cfg["robustness"]
@@ -100,8 +113,14 @@ def main(argv=None):
 
     thesis = reference.item("noise_tolerance_chapter_2")
     levels = {"angle": [0.0, float(thesis["joint_angle_rel"])], "activation": [0.0, float(thesis["muscle_activation_rel"])]}
+    variants = [v for v in VARIANTS if v[2] == 0.0] if a.white_only else VARIANTS
+    shorter = [v[0] for v in variants if v[1] / a.timestep_s < 1 - 1e-9]
+    if shorter:  # the controller cannot update more often than the physics steps
+        print(f"left out (update interval below the {a.timestep_s} s physics step): {', '.join(shorter)}")
+    variants = [v for v in variants if v[0] not in shorter]
     table = study(base, rb["conditions"], levels, rb["seeds"], rb["stable"],
-                  float(cfg["criteria"]["analysis_start_s"]), processes=a.processes)
+                  float(cfg["criteria"]["analysis_start_s"]), variants=variants, processes=a.processes,
+                  timestep_s=a.timestep_s)
     if a.out:
         from insectmodel.stepping.pipeline import write_tsv
 
