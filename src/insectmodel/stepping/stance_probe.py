@@ -177,14 +177,14 @@ def sideways_noise_shift(levels=(0.0, 0.02, 0.05), seed: int = 11, duration_s: f
         late = tr[tr.time_s >= start_s]
         s = analysis.summary(tr, cond, duration_s, start_s=start_s)
         t, g = tb.time_s.to_numpy(), tb.gamma_deg.to_numpy()
-        st = np.interp(late[(late.from_state == "FD") & (late.to_state == "EL")].time_s.to_numpy(), t, g)
+        stance_end = late[(late.from_state == "FD") & (late.to_state == "EL")].time_s.to_numpy()
+        st = np.interp(stance_end, t, g)
         sw = np.interp(late[(late.from_state == "EL") & (late.to_state == "ED")].time_s.to_numpy(), t, g)
         gc = tb.ground_contact.to_numpy().astype(bool)
         off = np.flatnonzero(gc[:-1] & ~gc[1:]) + 1
         off = off[t[off] >= start_s]
         periods = np.diff(t[off])
         excursion = [g[a:b].max() - g[a:b].min() for a, b in zip(off[:-1], off[1:])]
-        stance_end = late[(late.from_state == "FD") & (late.to_state == "EL")].time_s.to_numpy()
         el_fl = late[(late.from_state == "EL") & (late.to_state == "FL")].time_s.to_numpy()
         prev_end = stance_end[np.clip(np.searchsorted(stance_end, el_fl) - 1, 0, None)] if len(stance_end) else el_fl
         next_update = int(np.sum(np.isclose(el_fl - prev_end, cfg.control_interval_s, atol=1e-9)))
