@@ -75,7 +75,7 @@ def test_the_study_runs_every_variant_at_the_physics_step_it_is_given():
                              variants=[("white, update 1 ms", 1e-3, 0.0)], timestep_s=5e-4)
     assert list(t.timestep_s) == [5e-4] and list(t.control_interval_s) == [1e-3]
     # an update interval that is no whole multiple of the physics step is refused, naming the variant
-    with pytest.raises(ValueError, match="'white, update 0.25 ms'.*not a whole multiple"):
+    with pytest.raises(ValueError, match="'white, update 0.25 ms'.*must be a whole multiple"):
         noise_sampling.study(base, ["middle_sideways"], {"angle": [0.0]}, [11], st, 0.5,
                              variants=[("white, update 0.25 ms", 2.5e-4, 0.0)], timestep_s=5e-4)
 

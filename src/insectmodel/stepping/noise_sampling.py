@@ -69,11 +69,11 @@ def study(base: simulate.RunConfig, conditions, levels: dict, seeds, stable: dic
           variants=VARIANTS, processes: int = 1, timestep_s: float = TIMESTEP_S) -> pd.DataFrame:
     """Every (variant, condition, noise, level, seed) run of the robustness sweep, with both verdicts, every run
     at the physics step `timestep_s` (each variant's control interval must be a whole multiple of it)."""
-    for n, ci, _ in variants:
-        ratio = ci / timestep_s
-        if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
-            raise ValueError(f"noise sampling variant {n!r}: control interval {ci} s is not a whole multiple of "
-                             f"the physics step {timestep_s} s")
+    for n, ci, tau in variants:  # RunConfig checks the interval against the step; say which variant failed
+        try:
+            variant_config(base, ci, tau, timestep_s)
+        except ValueError as e:
+            raise ValueError(f"noise sampling variant {n!r}: {e}") from None
     jobs = [(n, ci, tau, base, c, levels, list(seeds), stable, start_s, timestep_s)
             for n, ci, tau in variants for c in conditions]
     if processes > 1:
